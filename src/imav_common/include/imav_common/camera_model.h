@@ -1,0 +1,64 @@
+// The AR.Drone 2.0 front camera: a pinhole with plumb_bob distortion, read from a ROS
+// camera_info YAML (config/ardrone_front.yaml), and its mounting on the body.
+//
+// Pixels: u right, v down, (0, 0) at the centre of the top-left pixel (the ROS/OpenCV convention).
+// Normalised coordinates: x = X/Z, y = Y/Z in the optical frame (z forward, x right, y down).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <stdexcept>
+#include <string>
+
+namespace imav {
+
+class CameraError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct CameraModel {
+  std::string name;
+  int width = 0;
+  int height = 0;
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  std::array<double, 5> D{};  // k1, k2, p1, p2, k3 (OpenCV / ROS plumb_bob order)
+
+  // Lens distortion on normalised coordinates (the plumb_bob model).
+  Eigen::Vector2d Distort(const Eigen::Vector2d& undistorted) const;
+  // Its inverse by Newton's method; accurate to ~1e-12 inside the image. False if it did not
+  // converge (far outside the field of view, where the polynomial folds back).
+  bool Undistort(const Eigen::Vector2d& distorted, Eigen::Vector2d* undistorted) const;
+
+  Eigen::Vector2d NormalisedToPixel(const Eigen::Vector2d& n) const;
+  Eigen::Vector2d PixelToNormalised(const Eigen::Vector2d& px) const;
+
+  // A point in the optical frame to a (distorted) pixel. False when it is behind the camera.
+  bool Project(const Eigen::Vector3d& p_optical, Eigen::Vector2d* px) const;
+  // A raw pixel to the pixel it would be without distortion, with the same K.
+  bool UndistortPixel(const Eigen::Vector2d& raw_px, Eigen::Vector2d* ideal_px) const;
+  Eigen::Vector2d DistortPixel(const Eigen::Vector2d& ideal_px) const;
+
+  bool InImage(const Eigen::Vector2d& px, double margin = 0.0) const;
+};
+
+// Parses a camera_info YAML as camera_calibration_parsers writes it. Throws CameraError naming the
+// key and the problem.
+CameraModel ParseCameraInfoYaml(const std::string& yaml_text);
+CameraModel LoadCameraInfoYaml(const std::string& path);
+
+// The camera on the body: base_link -> front_camera_link -> front_camera_optical (names.h).
+struct CameraMount {
+  Eigen::Isometry3d base_to_camera_link = Eigen::Isometry3d::Identity();  // p_base = T * p_link
+  Eigen::Isometry3d camera_link_to_optical = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d BaseToOptical() const { return base_to_camera_link * camera_link_to_optical; }
+};
+
+CameraMount ParseCameraMount(const std::string& yaml_text);
+CameraMount LoadCameraMount(const std::string& path);
+
+// Roll-pitch-yaw (radians, fixed axes x-y-z, as URDF and tf) to a rotation.
+Eigen::Matrix3d RotationFromRpy(double roll, double pitch, double yaw);
+
+}  // namespace imav

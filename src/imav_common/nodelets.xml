@@ -1,0 +1,5 @@
+<library path="lib/libimav_common_nodelets">
+  <class name="imav_common/ArenaMarkers" type="imav::ArenaMarkersNodelet" base_class_type="nodelet::Nodelet">
+    <description>Publishes the arena model as latched rviz markers.</description>
+  </class>
+</library>

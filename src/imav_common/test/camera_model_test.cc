@@ -1,0 +1,75 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "imav_common/camera_model.h"
+#include "imav_common/config_paths.h"
+
+namespace imav {
+namespace {
+
+TEST(CameraModel, ShippedCalibrationLoads) {
+  const CameraModel cam = LoadCameraInfoYaml(DefaultCameraInfoPath());
+  EXPECT_EQ(cam.width, 640);
+  EXPECT_EQ(cam.height, 360);
+  EXPECT_DOUBLE_EQ(cam.K(0, 0), 564.45);
+  EXPECT_DOUBLE_EQ(cam.D[0], -0.5144);
+}
+
+TEST(CameraModel, ProjectsAKnownPoint) {
+  const CameraModel cam = LoadCameraInfoYaml(DefaultCameraInfoPath());
+  Eigen::Vector2d px;
+  // On the optical axis distortion does nothing: the principal point.
+  ASSERT_TRUE(cam.Project({0.0, 0.0, 5.0}, &px));
+  EXPECT_NEAR(px.x(), 324.24, 1e-12);
+  EXPECT_NEAR(px.y(), 194.37, 1e-12);
+  // Off axis, by hand: x = 0.2, y = -0.1, r2 = 0.05.
+  ASSERT_TRUE(cam.Project({1.0, -0.5, 5.0}, &px));
+  const double x = 0.2, y = -0.1, r2 = 0.05;
+  const double radial = 1 - 0.5144 * r2 + 0.2767 * r2 * r2;
+  const double xd = x * radial + 2 * 0.0047 * x * y + 0.0002 * (r2 + 2 * x * x);
+  const double yd = y * radial + 0.0047 * (r2 + 2 * y * y) + 2 * 0.0002 * x * y;
+  EXPECT_NEAR(px.x(), 564.45 * xd + 324.24, 1e-9);
+  EXPECT_NEAR(px.y(), 562.40 * yd + 194.37, 1e-9);
+  EXPECT_FALSE(cam.Project({0.0, 0.0, -1.0}, &px));
+}
+
+TEST(CameraModel, DistortionRoundTripsToAMicroPixel) {
+  const CameraModel cam = LoadCameraInfoYaml(DefaultCameraInfoPath());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.5, cam.width - 0.5), v(-0.5, cam.height - 0.5);
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector2d raw(u(rng), v(rng));
+    Eigen::Vector2d ideal;
+    ASSERT_TRUE(cam.UndistortPixel(raw, &ideal)) << raw.transpose();
+    EXPECT_LT((cam.DistortPixel(ideal) - raw).norm(), 1e-6) << raw.transpose();
+  }
+}
+
+TEST(CameraModel, RefusesBadCalibration) {
+  EXPECT_THROW(ParseCameraInfoYaml("image_width: 640"), CameraError);
+  EXPECT_THROW(ParseCameraInfoYaml("not: [valid"), CameraError);
+  const std::string bad_model =
+      "image_width: 640\nimage_height: 360\ncamera_matrix: {data: [1,0,0,0,1,0,0,0,1]}\n"
+      "distortion_model: equidistant\ndistortion_coefficients: {data: [0,0,0,0,0]}\n";
+  try {
+    ParseCameraInfoYaml(bad_model);
+    ADD_FAILURE() << "accepted an unsupported distortion model";
+  } catch (const CameraError& e) {
+    EXPECT_NE(std::string(e.what()).find("distortion_model"), std::string::npos);
+  }
+  EXPECT_THROW(LoadCameraInfoYaml("/nonexistent.yaml"), CameraError);
+}
+
+TEST(CameraMount, OpticalFrameLooksAlongTheBodyXAxis) {
+  const CameraMount mount = LoadCameraMount(DefaultCameraMountPath());
+  const Eigen::Isometry3d base_to_optical = mount.BaseToOptical();
+  // Optical z is body x, optical x is body -y (right), optical y is body -z (down).
+  EXPECT_TRUE((base_to_optical.linear() * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitX()));
+  EXPECT_TRUE((base_to_optical.linear() * Eigen::Vector3d::UnitX()).isApprox(-Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE((base_to_optical.linear() * Eigen::Vector3d::UnitY()).isApprox(-Eigen::Vector3d::UnitZ()));
+  EXPECT_TRUE(base_to_optical.translation().isApprox(Eigen::Vector3d(0.21, 0.0, 0.0)));
+}
+
+}  // namespace
+}  // namespace imav
