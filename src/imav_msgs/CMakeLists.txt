@@ -3,17 +3,9 @@ project(imav_msgs)
 
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs geometry_msgs)
 
-add_message_files(FILES
-  Collision.msg
-  FilterStatus.msg
-  Landmark.msg
-  LandmarkDetections.msg
-  MissionState.msg
-  Navdata.msg
-  PnpEstimate.msg
-  PnpFrame.msg
-  SimTick.msg
-)
+# Every .msg in msg/: packages add messages without editing this list.
+file(GLOB _msgs RELATIVE ${PROJECT_SOURCE_DIR}/msg ${PROJECT_SOURCE_DIR}/msg/*.msg)
+add_message_files(FILES ${_msgs})
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs)
