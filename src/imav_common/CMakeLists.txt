@@ -7,7 +7,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib visualization_msgs imav_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib geometry_msgs visualization_msgs tf2_ros imav_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
@@ -17,8 +17,8 @@ configure_file(include/imav_common/config_paths.h.in
 
 catkin_package(
   INCLUDE_DIRS include ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}
-  LIBRARIES imav_common
-  CATKIN_DEPENDS roscpp nodelet visualization_msgs imav_msgs
+  LIBRARIES imav_common imav_common_ros
+  CATKIN_DEPENDS roscpp nodelet geometry_msgs visualization_msgs tf2_ros imav_msgs
   DEPENDS EIGEN3
   CFG_EXTRAS imav_common-extras.cmake
 )
@@ -31,11 +31,16 @@ target_include_directories(imav_common PUBLIC include ${CATKIN_DEVEL_PREFIX}/${C
 target_link_libraries(imav_common PUBLIC yaml-cpp)
 imav_strict(imav_common)
 
-# Glue: the arena as rviz markers.
-add_library(imav_common_nodelets src/arena_markers.cc src/arena_markers_nodelet.cc)
-target_include_directories(imav_common_nodelets PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(imav_common_nodelets imav_common ${catkin_LIBRARIES})
-add_dependencies(imav_common_nodelets ${catkin_EXPORTED_TARGETS})
+# Glue shared by the stack's nodelets: message conversions.
+add_library(imav_common_ros src/tf_conversions.cc src/arena_markers.cc)
+target_include_directories(imav_common_ros PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(imav_common_ros PUBLIC imav_common ${catkin_LIBRARIES})
+add_dependencies(imav_common_ros ${catkin_EXPORTED_TARGETS})
+imav_strict(imav_common_ros)
+
+# Nodelets: the arena as rviz markers, the camera mount as static tf.
+add_library(imav_common_nodelets src/arena_markers_nodelet.cc src/camera_mount_tf_nodelet.cc)
+target_link_libraries(imav_common_nodelets imav_common_ros)
 imav_strict(imav_common_nodelets)
 
 if(CATKIN_ENABLE_TESTING)
@@ -44,9 +49,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(imav_common_test imav_common gtest_main)
   imav_strict(imav_common_test)
 
-  add_rostest_gtest(arena_markers_rostest test/arena_markers.test test/arena_markers_rostest.cc)
-  target_include_directories(arena_markers_rostest PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(arena_markers_rostest imav_common ${catkin_LIBRARIES})
-  add_dependencies(arena_markers_rostest ${catkin_EXPORTED_TARGETS})
-  imav_strict(arena_markers_rostest)
+  catkin_add_gtest(imav_common_ros_test test/tf_conversions_test.cc)
+  target_link_libraries(imav_common_ros_test imav_common_ros gtest_main)
+  imav_strict(imav_common_ros_test)
+
+  add_rostest_gtest(common_nodelets_rostest test/common_nodelets.test test/common_nodelets_rostest.cc)
+  target_link_libraries(common_nodelets_rostest imav_common_ros)
+  imav_strict(common_nodelets_rostest)
 endif()

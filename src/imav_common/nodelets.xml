@@ -2,4 +2,7 @@
   <class name="imav_common/ArenaMarkers" type="imav::ArenaMarkersNodelet" base_class_type="nodelet::Nodelet">
     <description>Publishes the arena model as latched rviz markers.</description>
   </class>
+  <class name="imav_common/CameraMountTf" type="imav::CameraMountTfNodelet" base_class_type="nodelet::Nodelet">
+    <description>Publishes the front camera mount as static tf.</description>
+  </class>
 </library>

@@ -9,7 +9,9 @@
   <depend>roscpp</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
+  <depend>geometry_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>tf2_ros</depend>
   <depend>imav_msgs</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>

@@ -1,0 +1,49 @@
+// Publishes the front camera's mount (param ~camera_mount_file) as static tf:
+// base_link -> front_camera_link -> front_camera_optical. The same nodelet serves the simulated
+// and a real drone, so the mount is stated once.
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+
+#include <memory>
+
+#include "imav_common/camera_model.h"
+#include "imav_common/names.h"
+#include "imav_common/tf_conversions.h"
+
+namespace imav {
+
+class CameraMountTfNodelet : public nodelet::Nodelet {
+  void onInit() override {
+    std::string path;
+    if (!getPrivateNodeHandle().getParam("camera_mount_file", path)) {
+      NODELET_FATAL("~camera_mount_file is not set: it must name imav_common/config/front_camera_mount.yaml");
+      return;
+    }
+    CameraMount mount;
+    try {
+      mount = LoadCameraMount(path);
+    } catch (const CameraError& e) {
+      NODELET_FATAL("%s", e.what());
+      return;
+    }
+    geometry_msgs::TransformStamped link, optical;
+    link.header.frame_id = frames::kBase;
+    link.child_frame_id = frames::kFrontCamera;
+    link.transform = ToTransformMsg(mount.base_to_camera_link);
+    optical.header.frame_id = frames::kFrontCamera;
+    optical.child_frame_id = frames::kFrontCameraOptical;
+    optical.transform = ToTransformMsg(mount.camera_link_to_optical);
+    broadcaster_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
+    broadcaster_->sendTransform({link, optical});
+    NODELET_INFO("camera mount from %s: %s -> %s -> %s", path.c_str(), frames::kBase, frames::kFrontCamera,
+                 frames::kFrontCameraOptical);
+  }
+
+  std::unique_ptr<tf2_ros::StaticTransformBroadcaster> broadcaster_;
+};
+
+}  // namespace imav
+
+PLUGINLIB_EXPORT_CLASS(imav::CameraMountTfNodelet, nodelet::Nodelet)
