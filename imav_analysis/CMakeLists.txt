@@ -1,0 +1,23 @@
+cmake_minimum_required(VERSION 3.16)
+project(imav_analysis)
+
+# A Python tool: no C++ here. The module goes on the devel space's Python path, the scripts on
+# rosrun's; the tests run with python3-pytest (catkin 0.8 has no pytest macro).
+find_package(catkin REQUIRED)
+catkin_python_setup()
+catkin_package()
+
+catkin_install_python(PROGRAMS scripts/imav_analyze DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/run_benchmark_flight DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # The tests write bags with imav_msgs' generated Python classes.
+  set(_analysis_test_deps)
+  if(TARGET imav_msgs_generate_messages_py)
+    set(_analysis_test_deps DEPENDENCIES imav_msgs_generate_messages_py)
+  endif()
+  catkin_run_tests_target("pytest" analysis "pytest-analysis.xml"
+    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-analysis.xml"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    ${_analysis_test_deps})
+endif()
