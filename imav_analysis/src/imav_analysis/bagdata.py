@@ -118,10 +118,15 @@ def read_bag(path, names, required=()):
     import genpy
     import rosbag
 
-    if not os.path.isfile(path):
+    if not os.path.exists(path):
         raise InputError(f"{path}: no such bag file")
+    if not os.path.isfile(path):
+        raise InputError(f"{path}: not a regular file")
     try:
         bag = rosbag.Bag(path, "r")
+    except rosbag.ROSBagUnindexedException:
+        raise InputError(f"{path}: not a readable ROS bag (unindexed: the recording was cut short; "
+                         "`rosbag reindex` may recover it)")
     except (rosbag.ROSBagException, OSError, ValueError, struct.error) as e:
         raise InputError(f"{path}: not a readable ROS bag ({e})")
     with bag:
