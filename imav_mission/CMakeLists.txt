@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.16)
+project(imav_mission)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib std_msgs geometry_msgs nav_msgs imav_msgs imav_common)
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES imav_mission
+  CATKIN_DEPENDS roscpp nodelet std_msgs geometry_msgs nav_msgs imav_msgs imav_common
+)
+
+# The ROS-free core: mission description, state machine, controller, verdict.
+add_library(imav_mission src/controller.cc src/mission_spec.cc src/state_machine.cc src/result.cc)
+target_include_directories(imav_mission PUBLIC include ${EIGEN3_INCLUDE_DIR})
+target_link_libraries(imav_mission PUBLIC imav_common yaml-cpp PRIVATE nlohmann_json::nlohmann_json)
+imav_strict(imav_mission)
+
+# Glue: the mission nodelet.
+add_library(imav_mission_nodelets src/mission_nodelet.cc src/mission_messages.cc)
+target_include_directories(imav_mission_nodelets PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(imav_mission_nodelets imav_mission ${catkin_LIBRARIES})
+add_dependencies(imav_mission_nodelets ${catkin_EXPORTED_TARGETS})
+imav_strict(imav_mission_nodelets)
+
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(imav_mission_test test/controller_test.cc test/mission_spec_test.cc
+    test/state_machine_test.cc test/result_test.cc)
+  target_link_libraries(imav_mission_test imav_mission gtest_main)
+  target_compile_definitions(imav_mission_test PRIVATE IMAV_MISSION_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  imav_strict(imav_mission_test)
+endif()

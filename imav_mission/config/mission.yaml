@@ -1,0 +1,42 @@
+# The default IMAV 2016 indoor mission: take off, find the façade, line up on the chosen entry,
+# cross it, fly to the landing zone on the EKF's dead-reckoning, land. Points are names of the
+# shared arena (src/imav_common/config/arena.yaml), never coordinates.
+# Read by imav::mission::LoadMissionSpec; an unknown key is refused, a missing one takes the default
+# shown here.
+
+preferred_entry: window        # window or door; the launch's entry:= argument overrides it
+
+safety:
+  mission_timeout_s: 120.0     # sim seconds; then land wherever the drone is
+  landmark_lost_s: 1.0         # no door or window detected for this long = lost
+  search_timeout_s: 15.0       # hold and search this long, then land outside
+  camera_timeout_s: 0.5        # 15 frames at 30 Hz without an image: the stream stopped
+  hover_before_land_s: 2.0     # emergency: hover this long, then land
+  sigma_factor: 3.0            # cross only when 3 sigma of position fits in the entry's clearance
+  drone_half_width: 0.26       # AR.Drone 2.0 indoor hull, 0.52 m across
+  drone_half_height: 0.08
+  settle_s: 0.5                # aligned and healthy for this long before committing
+  align_speed_tolerance: 0.15  # m/s
+  align_yaw_tolerance_deg: 5.0
+  search_yaw_rate: 0.15        # fraction of the yaw-rate limit (15 deg/s) while sweeping
+
+# Cascaded position controller (see include/imav_mission/controller.h).
+controller:
+  kp_pos_xy: 0.9
+  kp_vel_xy: 1.8
+  ki_vel_xy: 0.3
+  integral_limit: 0.5
+  drag_ff: 0.3
+  max_speed_xy: 0.8
+  kp_z: 1.2
+  max_speed_z: 0.5
+  kp_yaw: 1.5
+  max_yaw_rate: 0.8
+
+behaviours:
+  - take_off: {timeout_s: 10.0}
+  - find_facade: {timeout_s: 30.0, yaw_deg: 0.0}
+  - align_with_entry: {distance: 3.0, speed: 0.8, tolerance: 0.15, timeout_s: 45.0}
+  - cross_entry: {speed: 0.4, beyond: 1.0, timeout_s: 30.0}
+  - go_to_point_inside: {point: landing_zone_centre, altitude: 1.2, speed: 0.4, tolerance: 0.15, timeout_s: 30.0}
+  - land: {}
