@@ -1,0 +1,72 @@
+// Render time per 640x360 frame (with and without sensor noise) and the distortion remap alone.
+// Run: GALLIUM_DRIVER=llvmpipe LP_NUM_THREADS=0 imav_sim_render_benchmark --benchmark_min_time=2
+// (LP_NUM_THREADS=0 rasterises in the calling thread: one core).
+#include <benchmark/benchmark.h>
+
+#include <iostream>
+
+#include "imav_common/config_paths.h"
+#include "imav_sim/render/distortion_map.h"
+#include "imav_sim/renderer.h"
+
+namespace {
+
+using imav::sim::RenderSettings;
+
+Eigen::Isometry3d TakeoffView() {
+  const imav::CameraMount mount = imav::LoadCameraMount(imav::DefaultCameraMountPath());
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translation() = Eigen::Vector3d(0.0, 0.0, 1.0);
+  return base * mount.BaseToOptical();
+}
+
+void RenderFrame(benchmark::State& state, double noise_sigma) {
+  std::string error;
+  auto renderer = imav::sim::MakeOsMesaRenderer(imav::LoadArena(imav::DefaultArenaPath()),
+                                                imav::LoadCameraInfoYaml(imav::DefaultCameraInfoPath()), &error);
+  if (!renderer) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  RenderSettings settings;
+  settings.noise_sigma = noise_sigma;
+  const Eigen::Isometry3d pose = TakeoffView();
+  std::vector<uint8_t> rgb;
+  uint64_t seed = 0;
+  for (auto _ : state) {
+    if (!renderer->Render(pose, pose, settings, ++seed, &rgb, &error)) {
+      state.SkipWithError(error.c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(rgb.data());
+  }
+}
+
+void BM_RenderFrameNoNoise(benchmark::State& state) { RenderFrame(state, 0.0); }
+void BM_RenderFrameWithNoise(benchmark::State& state) { RenderFrame(state, 2.0); }
+
+void BM_DistortionRemap(benchmark::State& state) {
+  imav::sim::DistortionMap map;
+  std::string error;
+  if (!imav::sim::DistortionMap::Build(imav::LoadCameraInfoYaml(imav::DefaultCameraInfoPath()), 1.0, &map, &error)) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  std::vector<uint8_t> pinhole(static_cast<size_t>(map.pinhole().width) * map.pinhole().height * 4);
+  for (size_t i = 0; i < pinhole.size(); ++i) pinhole[i] = static_cast<uint8_t>(i * 7);
+  std::vector<uint8_t> rgb(static_cast<size_t>(map.width()) * map.height() * 3);
+  imav::sim::SensorNoise noise(state.range(0));
+  for (auto _ : state) {
+    noise.Seed(1);
+    map.Apply(pinhole.data(), state.range(0) > 0 ? &noise : nullptr, rgb.data());
+    benchmark::DoNotOptimize(rgb.data());
+  }
+}
+
+BENCHMARK(BM_RenderFrameNoNoise)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_RenderFrameWithNoise)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_DistortionRemap)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,60 @@
+// The lens distortion as a look-up: the renderer draws an ideal pinhole view, larger than the
+// camera's, and every output pixel samples it where CameraModel::Undistort sends it.
+//
+// Pixel convention everywhere here: (0, 0) is the centre of the top-left pixel (ROS/OpenCV).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "imav_common/camera_model.h"
+#include "imav_sim/render/sensor_noise.h"
+
+namespace imav::sim {
+
+// An ideal pinhole camera: u = fx * x / z + cx, v = fy * y / z + cy in the optical frame.
+struct PinholeView {
+  int width = 0, height = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+};
+
+// OpenGL clip coordinates from the optical frame (z forward, x right, y down) for `view`, with the
+// window's pixel centres at +0.5 and its rows bottom-up as GL has them, so that a point projecting
+// to pinhole pixel (u, v) is rasterised at GL window (u + 0.5, height - 0.5 - v). Reversed depth for
+// a [0, 1] clip range (glClipControl GL_ZERO_TO_ONE): depth = near / z, so 1 at `near`, 0 at infinity.
+Eigen::Matrix4d OpticalToClip(const PinholeView& view, double near);
+
+class DistortionMap {
+ public:
+  // The map for `camera`: the pinhole view covers the source point of every output pixel with a
+  // one-pixel margin, at `scale` times the camera's focal lengths. False with a reason when the
+  // distortion cannot be inverted over the image or the sizes are unusable.
+  static bool Build(const CameraModel& camera, double scale, DistortionMap* map, std::string* error);
+
+  const PinholeView& pinhole() const { return pinhole_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+  // Bilinear samples of `pinhole_rgba` (pinhole().width x height() RGBA8, rows bottom-up as
+  // glReadPixels returns them) at every output pixel's source point, plus `noise` (may be null),
+  // rounded and clamped, into `rgb` (width() x height() x 3, rows top-down).
+  void Apply(const uint8_t* pinhole_rgba, SensorNoise* noise, uint8_t* rgb) const;
+
+  // Where output pixel (u, v) samples the pinhole view, in pinhole pixels (for tests).
+  Eigen::Vector2d Source(int u, int v) const;
+
+ private:
+  struct Tap {
+    uint32_t offset;  // byte offset of the upper-left source texel in the bottom-up RGBA buffer
+    uint16_t wx, wy;  // weights of the right and lower texels, in 1/256
+  };
+  static constexpr int kWeightBits = 8;
+
+  int width_ = 0, height_ = 0;
+  PinholeView pinhole_;
+  std::vector<Tap> taps_;
+};
+
+}  // namespace imav::sim

@@ -1,0 +1,41 @@
+// Seeded Gaussian sensor noise, fast enough for every channel of every pixel at frame rate.
+//
+// A splitmix64 stream gives 64 random bits per draw; each 12-bit slice indexes a table of the
+// normal distribution's quantiles at (i + 0.5) / 4096, scaled so the table's variance is exactly
+// sigma^2. So the noise is Gaussian to within its 4096 levels (tails cut at 3.7 sigma), costs a
+// table look-up a sample, and the same seed gives the same stream on every machine.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace imav::sim {
+
+class SensorNoise {
+ public:
+  static constexpr int kFracBits = 16;     // samples are grey levels * 2^16
+  static constexpr double kMaxSigma = 64;  // grey levels; keeps every sample inside int32
+
+  explicit SensorNoise(double sigma);  // sigma in [0, kMaxSigma] grey levels
+  double sigma() const { return sigma_; }
+
+  void Seed(uint64_t seed) { state_ = seed; }
+  // Three independent samples (one pixel's r, g, b), grey levels * 2^kFracBits.
+  void NextTriple(int32_t out[3]) {
+    state_ += 0x9E3779B97F4A7C15ull;
+    uint64_t z = state_;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    out[0] = table_[z & 4095];
+    out[1] = table_[(z >> 12) & 4095];
+    out[2] = table_[(z >> 24) & 4095];
+  }
+
+ private:
+  double sigma_;
+  uint64_t state_ = 0;
+  std::array<int32_t, 4096> table_{};
+};
+
+}  // namespace imav::sim

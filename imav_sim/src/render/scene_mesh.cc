@@ -1,0 +1,119 @@
+#include "imav_sim/render/scene_mesh.h"
+
+#include <algorithm>
+#include <array>
+
+namespace imav::sim {
+namespace {
+
+using Eigen::Vector3d;
+
+// Appends the quad a, b, c, d (counter-clockwise seen from the front) as two triangles.
+void AddQuad(const Vector3d& a, const Vector3d& b, const Vector3d& c, const Vector3d& d, const Vector3d& normal,
+             const Vector3d& albedo, Mesh* mesh) {
+  for (const Vector3d* p : {&a, &b, &c, &a, &c, &d}) {
+    MeshVertex v{};
+    for (int i = 0; i < 3; ++i) {
+      v.position[i] = static_cast<float>((*p)[i]);
+      v.normal[i] = static_cast<float>(normal[i]);
+      v.albedo[i] = static_cast<float>(albedo[i]);
+    }
+    mesh->push_back(v);
+  }
+}
+
+struct Face {
+  std::array<Vector3d, 4> corners;  // counter-clockwise seen from outside the box
+  Vector3d normal;
+};
+
+// The six faces of a box, each wound counter-clockwise seen from outside.
+std::array<Face, 6> BoxFaces(const Vector3d& lo, const Vector3d& hi) {
+  auto p = [&](int x, int y, int z) { return Vector3d(x ? hi.x() : lo.x(), y ? hi.y() : lo.y(), z ? hi.z() : lo.z()); };
+  return {{
+      {{p(0, 0, 0), p(0, 0, 1), p(0, 1, 1), p(0, 1, 0)}, -Vector3d::UnitX()},
+      {{p(1, 0, 0), p(1, 1, 0), p(1, 1, 1), p(1, 0, 1)}, Vector3d::UnitX()},
+      {{p(0, 0, 0), p(1, 0, 0), p(1, 0, 1), p(0, 0, 1)}, -Vector3d::UnitY()},
+      {{p(0, 1, 0), p(0, 1, 1), p(1, 1, 1), p(1, 1, 0)}, Vector3d::UnitY()},
+      {{p(0, 0, 0), p(0, 1, 0), p(1, 1, 0), p(1, 0, 0)}, -Vector3d::UnitZ()},
+      {{p(0, 0, 1), p(1, 0, 1), p(1, 1, 1), p(0, 1, 1)}, Vector3d::UnitZ()},
+  }};
+}
+
+bool InsideClosed(const Vector3d& p, const Box& b) {
+  return (p.array() >= b.min.array()).all() && (p.array() <= b.max.array()).all();
+}
+
+bool InsideOpen(const Vector3d& p, const Box& b) {
+  return (p.array() > b.min.array()).all() && (p.array() < b.max.array()).all();
+}
+
+constexpr double kEps = 1e-6;  // metres: far below any size in the arena, far above rounding
+
+}  // namespace
+
+Mesh StaticSceneMesh(const Arena& arena) {
+  Mesh mesh;
+  // Ground as a 3x3 grid around the house footprint, so its cells share whole edges (no cracks).
+  const Vector3d up = Vector3d::UnitZ();
+  const double gx0 = arena.ground_centre.x() - arena.ground_size.x() / 2;
+  const double gx1 = arena.ground_centre.x() + arena.ground_size.x() / 2;
+  const double gy0 = arena.ground_centre.y() - arena.ground_size.y() / 2;
+  const double gy1 = arena.ground_centre.y() + arena.ground_size.y() / 2;
+  const Box& h = arena.house;
+  const std::array<double, 4> xs = {gx0, std::clamp(h.min.x(), gx0, gx1), std::clamp(h.max.x(), gx0, gx1), gx1};
+  const std::array<double, 4> ys = {gy0, std::clamp(h.min.y(), gy0, gy1), std::clamp(h.max.y(), gy0, gy1), gy1};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (xs[i + 1] - xs[i] < kEps || ys[j + 1] - ys[j] < kEps) continue;
+      const bool floor = i == 1 && j == 1;
+      AddQuad({xs[i], ys[j], 0}, {xs[i + 1], ys[j], 0}, {xs[i + 1], ys[j + 1], 0}, {xs[i], ys[j + 1], 0}, up,
+              floor ? arena.interior_colour : arena.ground_colour, &mesh);
+    }
+  }
+
+  for (size_t s = 0; s < arena.solids.size(); ++s) {
+    const Box& box = arena.solids[s];
+    for (const Face& face : BoxFaces(box.min, box.max)) {
+      // A face lying against another solid over its whole area can never be seen.
+      bool covered = false;
+      for (size_t o = 0; o < arena.solids.size() && !covered; ++o) {
+        if (o == s) continue;
+        covered = std::all_of(face.corners.begin(), face.corners.end(), [&](const Vector3d& c) {
+          return InsideClosed(c + kEps * face.normal, arena.solids[o]);
+        });
+      }
+      if (covered) continue;
+      const Vector3d centre = (face.corners[0] + face.corners[2]) / 2;
+      const bool inside = InsideOpen(centre + kEps * face.normal, h);
+      AddQuad(face.corners[0], face.corners[1], face.corners[2], face.corners[3], face.normal,
+              inside ? arena.interior_colour : arena.wall_colour, &mesh);
+    }
+  }
+  return mesh;
+}
+
+Mesh FrameBarsMesh(const Arena& arena) {
+  Mesh mesh;
+  const double x = arena.FacadeX();
+  const Vector3d normal = Arena::FacadeNormal();
+  for (const Landmark* lm : arena.Landmarks()) {
+    for (const FacadeRect& r : lm->bars) {
+      // Seen from -x, counter-clockwise runs towards -y along the bottom edge.
+      AddQuad({x, r.y1, r.z0}, {x, r.y0, r.z0}, {x, r.y0, r.z1}, {x, r.y1, r.z1}, normal, lm->colour, &mesh);
+    }
+  }
+  return mesh;
+}
+
+Mesh DistractorMesh(const std::vector<Distractor>& distractors) {
+  Mesh mesh;
+  for (const Distractor& d : distractors) {
+    for (const Face& face : BoxFaces(d.min, d.max)) {
+      AddQuad(face.corners[0], face.corners[1], face.corners[2], face.corners[3], face.normal, d.colour, &mesh);
+    }
+  }
+  return mesh;
+}
+
+}  // namespace imav::sim
