@@ -1,4 +1,8 @@
 """Bags the analysis cannot use: refused with exit code 2 and a message, never a traceback."""
+import contextlib
+import io
+import json
+import math
 import os
 import subprocess
 import sys
@@ -7,11 +11,23 @@ import pytest
 
 import flight_bag as fb
 import known_errors as ke
+from imav_analysis import cli
 
 SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts", "imav_analyze")
 
 
 def analyze(*args):
+    """In process (fast); an exception escaping main fails the test, as a traceback would."""
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            rc = cli.main([str(a) for a in args])
+        except SystemExit as e:  # argparse's usage errors
+            rc = e.code
+    return rc, err.getvalue()
+
+
+def analyze_script(*args):
     p = subprocess.run([sys.executable, SCRIPT, *map(str, args)], capture_output=True, text=True, timeout=120)
     assert "Traceback" not in p.stderr, p.stderr
     return p.returncode, p.stderr
@@ -21,7 +37,7 @@ def test_bag_without_ground_truth_or_estimates_names_them(tmp_path):
     with fb.open_bag(tmp_path / "camera.bag") as bag:
         for ns in ke.FRAMES[:5]:
             fb.write_image(bag, ns)
-    rc, err = analyze(tmp_path / "camera.bag", "--out", tmp_path / "out")
+    rc, err = analyze_script(tmp_path / "camera.bag", "--out", tmp_path / "out")
     assert rc == 2
     assert "/ground_truth/state (nav_msgs/Odometry)" in err
     assert "/pnp/frame (imav_msgs/PnpFrame)" in err and "/ekf/odom (nav_msgs/Odometry)" in err
@@ -61,7 +77,7 @@ def bag_image():
 def test_empty_bag(tmp_path):
     with fb.open_bag(tmp_path / "empty.bag"):
         pass
-    rc, err = analyze(tmp_path / "empty.bag")
+    rc, err = analyze_script(tmp_path / "empty.bag")
     assert rc == 2 and "holds no messages" in err
 
 
@@ -76,7 +92,7 @@ def test_truncated_bag(tmp_path):
     bag = ke.write(tmp_path / "known.bag")
     data = bag.read_bytes()
     (tmp_path / "cut.bag").write_bytes(data[: len(data) // 2])
-    rc, err = analyze(tmp_path / "cut.bag")
+    rc, err = analyze_script(tmp_path / "cut.bag")
     assert rc == 2 and "cut.bag" in err
 
 
@@ -107,3 +123,20 @@ def test_checks_decide_the_exit_code(tmp_path):
     assert rc == 1 and "max-ekf-ratio" in err and "max-corner-rms" in err
     rc, err = analyze(bag, *common, "--max-crb-ratio", "1000")
     assert rc == 0
+
+
+def test_ok_estimates_with_a_non_finite_pose_are_left_out_and_reported(tmp_path):
+    def broken(k, ns):
+        p, yaw = fb.truth(ns)
+        return ((math.nan, p[1], p[2]) if k == 3 else p), fb.yaw_quaternion(yaw)
+
+    with fb.open_bag(tmp_path / "nan.bag") as bag:
+        fb.write_ground_truth(bag, 30)
+        fb.write_pnp_frames(bag, fb.frame_stamps(30), {"broken": broken})
+    rc, _ = analyze(tmp_path / "nan.bag", "--no-figures", "--out", tmp_path / "out")
+    assert rc == 0
+    with open(tmp_path / "out" / "results.json", encoding="utf-8") as f:
+        doc = json.load(f)
+    assert doc["sources"]["broken"]["estimates"] == 9 and doc["sources"]["broken"]["non_finite"] == 1
+    assert doc["sources"]["broken"]["position"]["rms"] == pytest.approx(0.0, abs=1e-12)
+    assert any("non-finite" in w for w in doc["info"]["warnings"])

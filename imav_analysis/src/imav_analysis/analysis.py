@@ -32,6 +32,7 @@ class Results:
         self.distance_bins = []
         self.facade_x = 0.0
         self.info = {}
+        self.warnings = []      # things a reader of the table must know
 
 
 def _corner_points(data, arena, stamp):
@@ -80,8 +81,22 @@ def _bound(results, data, arena, camera, options):
     return out
 
 
-def analyse(data, arena, camera, options):
+def _frame_warnings(data, world_frame):
+    out = []
+    for what, frames in (("ground truth", data.ground_truth_frames), ("ekf/odom", data.ekf_frames)):
+        if frames[0] and frames[0] != world_frame:
+            out.append(f"{what} is in frame '{frames[0]}', not '{world_frame}': compared as if it were")
+    for m, n in data.pnp_non_finite.items():
+        if n:
+            out.append(f"{m}: {n} estimates marked ok carry a non-finite pose (left out)")
+    if data.ekf_non_finite:
+        out.append(f"ekf: {data.ekf_non_finite} non-finite poses (left out)")
+    return out
+
+
+def analyse(data, arena, camera, options, world_frame="world"):
     r = Results()
+    r.warnings = _frame_warnings(data, world_frame)
     r.facade_x = arena.facade_x
     r.methods = sorted(data.pnp)
     for m in r.methods:
@@ -124,6 +139,7 @@ def analyse(data, arena, camera, options):
         "facade_x_m": arena.facade_x,
         "arena": arena.path,
         "ekf_status_last": data.ekf_status,
+        "warnings": r.warnings,
         "topics": {t: {"type": ty, "messages": n} for t, (ty, n) in sorted(data.topics.items())},
     }
     return r

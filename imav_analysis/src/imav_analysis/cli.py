@@ -102,6 +102,8 @@ def write_outputs(results, data, checks, out, no_figures, paper_names):
     with open(os.path.join(out, "table.md"), "w", encoding="utf-8") as f:
         f.write(f"# {os.path.basename(data.path)}\n\n{table}\n## The paper's Table I beside ours\n\n{paper}\n"
                 f"## Error against distance to the façade\n\n{report.distance_markdown(results)}")
+    with open(os.path.join(out, "paper_table.md"), "w", encoding="utf-8") as f:
+        f.write(paper)
     report.write_csv(report.table_rows(results), report.COLUMNS, os.path.join(out, "table.csv"))
     report.write_csv(results.distance_bins, ["source", "from_m", "to_m", "n", "rms", "median"],
                      os.path.join(out, "distance_bins.csv"))
@@ -123,7 +125,8 @@ def run(argv):
     data = read_bag(args.bag, names, args.require)
     if args.best and args.best not in data.pnp:
         raise InputError(f"--best {args.best}: the bag has no such method (it has: {', '.join(data.pnp) or 'none'})")
-    results = analyse(data, arena, camera, Options(args.tolerance, args.bin_width, args.sigma_px, args.best))
+    results = analyse(data, arena, camera, Options(args.tolerance, args.bin_width, args.sigma_px, args.best),
+                      names.world_frame)
     checks = checks_mod.evaluate(results, args.max_rms, args.max_ekf_ratio, args.max_crb_ratio, args.expect_methods,
                                  args.min_detection_rate, args.max_corner_rms)
     out = args.out or os.path.splitext(args.bag)[0] + "_analysis"

@@ -65,8 +65,10 @@ def markdown(results, checks=()):
     out.append("")
     d = results.detector
     rate = "n/a" if d.get("rate") is None else f"{100 * d['rate']:.1f} %"
+    lat = d["latency"]
+    lat = f"; detector latency median {1e3 * lat['median_s']:.1f} ms" if lat.get("n") else ""
     out.append(f"- Detection rate: {rate} ({d['frames_with_landmark']} of {d['images']} images, counted on the "
-               f"{d['images_counted_on']}).")
+               f"{d['images_counted_on']}){lat}.")
     c = results.corners
     if c.get("n"):
         out.append(f"- Corner error (detector vs ground-truth corners, {c['n']} corners): RMS {c['rms_px']:.3f} px, "
@@ -84,6 +86,8 @@ def markdown(results, checks=()):
     if results.best:
         ratio = "n/a" if results.ekf_ratio is None else f"{results.ekf_ratio:.3f}"
         out.append(f"- Best single-frame method: {results.best}; EKF RMS / its RMS = {ratio}.")
+    for w in results.warnings:
+        out.append(f"- Warning: {w}.")
     for c in checks:
         out.append(f"- Check {c['name']}: {'pass' if c['passed'] else 'FAIL'} ({c['detail']}).")
     return "\n".join(out) + "\n"
