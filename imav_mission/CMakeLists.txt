@@ -29,6 +29,8 @@ target_link_libraries(imav_mission_nodelets imav_mission ${catkin_LIBRARIES})
 add_dependencies(imav_mission_nodelets ${catkin_EXPORTED_TARGETS})
 imav_strict(imav_mission_nodelets)
 
+catkin_install_python(PROGRAMS scripts/campaign DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(imav_mission_test test/controller_test.cc test/mission_spec_test.cc

@@ -1,0 +1,17 @@
+cmake_minimum_required(VERSION 3.16)
+project(imav_launch)
+
+find_package(catkin REQUIRED)
+catkin_package()
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  find_package(rostest REQUIRED)
+  # Every launch file is checked (packages, nodes, arguments), so none rots unnoticed.
+  roslaunch_add_file_check(mission.launch)
+  roslaunch_add_file_check(rviz.launch)
+  # End to end: the whole stack flies the mission; each test judges the result JSON.
+  add_rostest(test/mission_default.test)
+  add_rostest(test/mission_camera_cut.test)
+  add_rostest(test/mission_dark.test)
+endif()

@@ -1,0 +1,111 @@
+<?xml version="1.0"?>
+<!-- The full IMAV 2016 mission, headless by default, ending by itself when the mission ends:
+       roslaunch launch/mission.launch headless:=true seed:=N start_x:=X start_y:=Y start_yaw:=YAW
+                 pose_source:=ekf result:=FILE.json
+     Simulator, camera mount tf, arena markers, detector, PnP, EKF and mission run as nodelets in ONE
+     manager, so images and detections pass between them as shared pointers (zero copy). -->
+<launch>
+  <!-- The run -->
+  <arg name="headless" default="true" doc="false: also start rviz (launch/rviz.launch)"/>
+  <arg name="seed" default="1" doc="the simulator's random seed: the same seed repeats the flight bit for bit in lockstep"/>
+  <arg name="start_x" default="0.0" doc="take-off position, world metres (the façade is at x = 10)"/>
+  <arg name="start_y" default="0.0"/>
+  <arg name="start_yaw" default="0.0" doc="take-off yaw, radians (REP-103), 0 faces the façade"/>
+  <arg name="pose_source" default="ekf" doc="ekf (the estimate) or ground_truth (benchmarks only: the mission flies on the true pose)"/>
+  <arg name="entry" default="window" doc="the preferred entry, window or door (the mission falls back to the other when it is not seen)"/>
+  <arg name="result" default="" doc="where the mission writes its result JSON; empty: nowhere"/>
+  <arg name="mission_file" default="$(find imav_mission)/config/mission.yaml"/>
+  <arg name="exit_when_done" default="true" doc="the mission shuts the launch down when it ends (rostests set false)"/>
+  <!-- Estimation -->
+  <arg name="pnp_methods" default="iterative epnp rpnp refined" doc="the PnP methods run side by side on every frame"/>
+  <arg name="pnp_method" default="refined" doc="the PnP method whose pose the EKF fuses"/>
+  <!-- The world -->
+  <arg name="ambient" default="0.55" doc="ambient light, fraction of full (0.0 with sun 0.0: darkness)"/>
+  <arg name="sun" default="0.45" doc="directional light, fraction of full"/>
+  <arg name="exposure" default="1.0" doc="gain on the final image"/>
+  <arg name="image_noise" default="2.0" doc="camera sensor noise, grey levels (one sigma)"/>
+  <arg name="imu_noise_scale" default="1.0" doc="multiplies the IMU's noise densities and bias random walks"/>
+  <arg name="camera_cut_time" default="1e9" doc="sim seconds after which the camera stream stops"/>
+  <!-- Time -->
+  <arg name="lockstep" default="true" doc="true: the simulator waits for the mission's ack every frame (deterministic); false: free running"/>
+  <arg name="real_time_factor" default="1.0" doc="free running only: 1 = real time, 0 = as fast as possible"/>
+  <!-- Recording -->
+  <arg name="record" default="false" doc="record a rosbag of the stack's topics"/>
+  <arg name="bag" default="$(env PWD)/imav_mission.bag"/>
+  <arg name="record_images" default="false" doc="also record the camera images (large)"/>
+  <arg name="record_topics" default="/clock /tf /tf_static /cmd_vel /ardrone/takeoff /ardrone/land /ardrone/imu
+    /ardrone/navdata /ardrone/sonar_height /ardrone/front/camera_info /ground_truth/state /ground_truth/corners
+    /sim/collision /sim/tick /detector/landmarks /pnp/frame /pnp/.*/pose /ekf/odom /ekf/status /mission/state
+    /arena/markers" doc="what record:=true records (regular expressions)"/>
+
+  <param name="/use_sim_time" value="true"/>
+
+  <!-- One worker thread: callbacks then run one at a time in publish order, so the lockstep flight
+       (simulator -> detector -> PnP -> EKF -> mission -> ack) repeats bit for bit for a seed, and
+       nothing needs locking. The pipeline is a chain within each frame anyway, so more threads
+       would only add nondeterminism. required: when the mission ends it shuts the manager down,
+       which ends the whole launch. -->
+  <node pkg="nodelet" type="nodelet" name="imav_manager" args="manager" output="screen" required="true">
+    <param name="num_worker_threads" value="1"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="simulator" args="load imav_sim/Simulator imav_manager" output="screen">
+    <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
+    <param name="camera_info_file" value="$(find imav_common)/config/ardrone_front.yaml"/>
+    <param name="camera_mount_file" value="$(find imav_common)/config/front_camera_mount.yaml"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="start_x" value="$(arg start_x)"/>
+    <param name="start_y" value="$(arg start_y)"/>
+    <param name="start_yaw" value="$(arg start_yaw)"/>
+    <param name="ambient" value="$(arg ambient)"/>
+    <param name="sun" value="$(arg sun)"/>
+    <param name="exposure" value="$(arg exposure)"/>
+    <param name="image_noise_sigma" value="$(arg image_noise)"/>
+    <param name="imu_noise_scale" value="$(arg imu_noise_scale)"/>
+    <param name="camera_cut_time" value="$(arg camera_cut_time)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="camera_mount_tf" args="load imav_common/CameraMountTf imav_manager" output="screen">
+    <param name="camera_mount_file" value="$(find imav_common)/config/front_camera_mount.yaml"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="arena_markers" args="load imav_common/ArenaMarkers imav_manager" output="screen">
+    <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="detector" args="load imav_detector/Detector imav_manager" output="screen"/>
+
+  <node pkg="nodelet" type="nodelet" name="pnp" args="load imav_pnp/Pnp imav_manager" output="screen">
+    <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
+    <param name="methods" value="$(arg pnp_methods)"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="ekf" args="load imav_ekf/Ekf imav_manager" output="screen">
+    <param name="pnp_method" value="$(arg pnp_method)"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="mission" args="load imav_mission/Mission imav_manager" output="screen">
+    <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
+    <param name="mission_file" value="$(arg mission_file)"/>
+    <param name="result_file" value="$(arg result)"/>
+    <param name="pose_source" value="$(arg pose_source)"/>
+    <param name="entry" value="$(arg entry)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="exit_when_done" value="$(arg exit_when_done)"/>
+    <!-- The drone's command limits: the SDK's indoor defaults, as the simulator uses them. -->
+    <param name="max_tilt_deg" value="12.0"/>
+    <param name="max_vz" value="0.7"/>
+    <param name="max_yaw_rate_deg" value="100.0"/>
+  </node>
+
+  <!-- rosbag record takes the topics as regular expressions (-e), matched whole. -->
+  <group if="$(arg record)">
+    <node if="$(arg record_images)" pkg="rosbag" type="record" name="record"
+          args="-e -O $(arg bag) $(arg record_topics) /ardrone/front/image_raw"/>
+    <node unless="$(arg record_images)" pkg="rosbag" type="record" name="record" args="-e -O $(arg bag) $(arg record_topics)"/>
+  </group>
+
+  <include unless="$(arg headless)" file="$(find imav_launch)/rviz.launch"/>
+</launch>
