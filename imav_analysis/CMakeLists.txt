@@ -8,7 +8,6 @@ catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS scripts/imav_analyze DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(PROGRAMS scripts/run_benchmark_flight DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # The tests write bags with imav_msgs' generated Python classes.

@@ -94,6 +94,10 @@ def test_ekf_interpolated_truth_and_ratio(analysed):
         assert s["position"]["mean_axis"][axis] == pytest.approx(e, abs=TOL)
     assert s["orientation"]["max_deg"] == pytest.approx(0.0, abs=1e-6)
     assert doc["best_single_frame_method"] == "offset"
+    # The ratio takes the EKF over the best method's span only (the first sample is before it).
+    span = doc["ekf_over_best_span"]
+    assert span["n"] == sum(1 for ns in ke.EKF_STAMPS if ke.FRAMES[0] <= ns <= ke.FRAMES[-1])
+    assert span["rms"] == pytest.approx(math.sqrt(sum(e * e for e in ke.EKF_OFFSET)), abs=TOL)
     assert doc["ekf_to_best_rms_ratio"] == pytest.approx(
         math.sqrt(sum(e * e for e in ke.EKF_OFFSET)) / math.sqrt(sum(e * e for e in ke.OFFSET)), abs=TOL)
 

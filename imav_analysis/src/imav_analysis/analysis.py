@@ -3,7 +3,7 @@ import numpy as np
 
 from . import crb
 from .detector import corner_stats, detection_rate
-from .metrics import Evaluation, distance_bins
+from .metrics import Evaluation, distance_bins, position_stats
 
 EKF = "ekf"
 
@@ -24,7 +24,8 @@ class Results:
         self.methods = []       # the PnP methods, in name order
         self.summaries = {}     # source name -> summary dict
         self.best = None        # the single-frame method with the lowest position RMS
-        self.ekf_ratio = None   # EKF RMS / best method's RMS
+        self.ekf_ratio = None   # EKF RMS / best method's RMS, over the best method's time span
+        self.ekf_window = {}    # the EKF's statistics over that span
         self.detector = {}
         self.corners = {}
         self.bound = {}
@@ -94,6 +95,20 @@ def _frame_warnings(data, world_frame):
     return out
 
 
+def _ekf_against_best(ekf, best):
+    """The EKF over the stretch of flight where the best single-frame method gave estimates (before
+    the first frame the filter has had no vision, and the method none either), and the ratio of
+    its RMS to the method's."""
+    t0, t1 = best.matched.stamps_ns[0], best.matched.stamps_ns[-1]
+    inside = (ekf.matched.stamps_ns >= t0) & (ekf.matched.stamps_ns <= t1)
+    stats = position_stats(ekf.errors[inside], ekf.times[inside])
+    stats.update({"from_s": t0 * 1e-9, "to_s": t1 * 1e-9, "method": best.name})
+    best_rms = best.summary()["position"]["rms"]
+    if not stats["n"]:
+        return stats, None
+    return stats, (stats["rms"] / best_rms if best_rms > 0 else float("inf"))
+
+
 def analyse(data, arena, camera, options, world_frame="world"):
     r = Results()
     r.warnings = _frame_warnings(data, world_frame)
@@ -120,9 +135,8 @@ def analyse(data, arena, camera, options, world_frame="world"):
         r.best = options.best if options.best in rated else None
     elif rated:
         r.best = min(rated, key=lambda m: r.summaries[m]["position"]["rms"])
-    ekf_pos = r.summaries.get(EKF, {}).get("position", {})
-    if r.best and ekf_pos.get("n"):
-        r.ekf_ratio = ekf_pos["rms"] / r.summaries[r.best]["position"]["rms"]
+    if r.best and EKF in r.evaluations:
+        r.ekf_window, r.ekf_ratio = _ekf_against_best(r.evaluations[EKF], r.evaluations[r.best])
 
     r.detector = detection_rate(data)
     r.corners = corner_stats(data)

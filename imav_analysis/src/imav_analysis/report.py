@@ -84,8 +84,12 @@ def markdown(results, checks=()):
     else:
         out.append(f"- Cramér-Rao bound: {b.get('note', 'n/a')}.")
     if results.best:
-        ratio = "n/a" if results.ekf_ratio is None else f"{results.ekf_ratio:.3f}"
-        out.append(f"- Best single-frame method: {results.best}; EKF RMS / its RMS = {ratio}.")
+        w = results.ekf_window
+        if results.ekf_ratio is None:
+            out.append(f"- Best single-frame method: {results.best}; EKF RMS / its RMS: n/a.")
+        else:
+            out.append(f"- Best single-frame method: {results.best}; over its span ({w['from_s']:.2f}-{w['to_s']:.2f} s) "
+                       f"the EKF's RMS is {w['rms']:.4f} m ({w['n']} poses), {results.ekf_ratio:.3f} x its RMS.")
     for w in results.warnings:
         out.append(f"- Warning: {w}.")
     for c in checks:
@@ -145,6 +149,7 @@ def write_json(results, checks, path):
         "sources": results.summaries,
         "best_single_frame_method": results.best,
         "ekf_to_best_rms_ratio": results.ekf_ratio,
+        "ekf_over_best_span": results.ekf_window,
         "detector": results.detector,
         "corners": results.corners,
         "cramer_rao_bound": results.bound,
