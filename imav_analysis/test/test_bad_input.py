@@ -140,3 +140,25 @@ def test_ok_estimates_with_a_non_finite_pose_are_left_out_and_reported(tmp_path)
     assert doc["sources"]["broken"]["estimates"] == 9 and doc["sources"]["broken"]["non_finite"] == 1
     assert doc["sources"]["broken"]["position"]["rms"] == pytest.approx(0.0, abs=1e-12)
     assert any("non-finite" in w for w in doc["info"]["warnings"])
+
+
+def test_a_method_that_always_fails_and_a_bag_with_the_ekf_only(tmp_path):
+    with fb.open_bag(tmp_path / "fails.bag") as bag:
+        fb.write_ground_truth(bag, 30)
+        fb.write_pnp_frames(bag, fb.frame_stamps(30), {"never": lambda k, ns: None, "offset": ke.offset})
+    rc, err = analyze(tmp_path / "fails.bag", "--out", tmp_path / "a", "--expect-methods", "never,offset")
+    assert rc == 1 and "expect-method never" in err and "expect-method offset" not in err
+    with open(tmp_path / "a" / "results.json", encoding="utf-8") as f:
+        doc = json.load(f)
+    assert doc["sources"]["never"]["position"] == {"n": 0}
+    assert doc["sources"]["never"]["failures"] == {"too few points": 10}
+    assert doc["best_single_frame_method"] == "offset"
+    assert doc["cramer_rao_bound"]["sigma_px"] is None  # no corners in the bag, no --sigma-px
+
+    with fb.open_bag(tmp_path / "ekf.bag") as bag:
+        fb.write_ground_truth(bag, 30)
+        fb.write_ekf(bag, fb.gt_stamps(30), ke.ekf)
+    rc, err = analyze(tmp_path / "ekf.bag", "--out", tmp_path / "b", "--max-ekf-ratio", "0.5", "--max-crb-ratio", "2")
+    assert rc == 1 and "max-ekf-ratio" in err and "max-crb-ratio" in err
+    with open(tmp_path / "b" / "table.csv", encoding="utf-8") as f:
+        assert [line.split(",")[0] for line in f.read().splitlines()] == ["source", "ekf"]

@@ -95,7 +95,7 @@ def _frame_warnings(data, world_frame):
     return out
 
 
-def _ekf_against_best(ekf, best):
+def _ekf_against_best(ekf, best, best_rms):
     """The EKF over the stretch of flight where the best single-frame method gave estimates (before
     the first frame the filter has had no vision, and the method none either), and the ratio of
     its RMS to the method's."""
@@ -103,7 +103,6 @@ def _ekf_against_best(ekf, best):
     inside = (ekf.matched.stamps_ns >= t0) & (ekf.matched.stamps_ns <= t1)
     stats = position_stats(ekf.errors[inside], ekf.times[inside])
     stats.update({"from_s": t0 * 1e-9, "to_s": t1 * 1e-9, "method": best.name})
-    best_rms = best.summary()["position"]["rms"]
     if not stats["n"]:
         return stats, None
     return stats, (stats["rms"] / best_rms if best_rms > 0 else float("inf"))
@@ -136,7 +135,8 @@ def analyse(data, arena, camera, options, world_frame="world"):
     elif rated:
         r.best = min(rated, key=lambda m: r.summaries[m]["position"]["rms"])
     if r.best and EKF in r.evaluations:
-        r.ekf_window, r.ekf_ratio = _ekf_against_best(r.evaluations[EKF], r.evaluations[r.best])
+        r.ekf_window, r.ekf_ratio = _ekf_against_best(r.evaluations[EKF], r.evaluations[r.best],
+                                                   r.summaries[r.best]["position"]["rms"])
 
     r.detector = detection_rate(data)
     r.corners = corner_stats(data)
