@@ -74,11 +74,15 @@ def _bound(results, data, arena, camera, options):
     if len(stamps) == 0:
         out["note"] = "not computed: no frame with at least three known corners in front of the camera"
         return out
-    same = np.isin(ev.matched.stamps_ns, stamps)
-    method_rms = float(np.sqrt(np.mean(np.sum(ev.errors[same] ** 2, axis=1))))
+    same = np.isin(ev.matched.stamps_ns, stamps)  # flight_bound keeps the order of the stamps
+    norm = np.linalg.norm(ev.errors[same], axis=1)
+    method_rms = float(np.sqrt(np.mean(norm ** 2)))
     bound_rms = float(np.sqrt(np.mean(bounds ** 2)))
+    # Four coplanar corners admit a second pose: such gross errors, not noise, dominate an RMS, so
+    # say how often the error exceeds three times the frame's bound (rare for Gaussian noise).
     out.update({"bound_rms_m": bound_rms, "bound_median_m": float(np.median(bounds)),
-                "method_rms_m": method_rms, "ratio": method_rms / bound_rms})
+                "method_rms_m": method_rms, "method_median_m": float(np.median(norm)),
+                "gross_error_rate": float(np.mean(norm > 3.0 * bounds)), "ratio": method_rms / bound_rms})
     return out
 
 

@@ -80,7 +80,9 @@ def markdown(results, checks=()):
     if "ratio" in b:
         out.append(f"- Cramér-Rao bound on the position along the flight ({b['method']}'s {b['frames']} frames, "
                    f"sigma {b['sigma_px']:.3f} px from {b['sigma_source']}): RMS {b['bound_rms_m']:.4f} m; "
-                   f"{b['method']} reaches {b['method_rms_m']:.4f} m there, {b['ratio']:.2f} x the bound.")
+                   f"{b['method']} reaches {b['method_rms_m']:.4f} m there, {b['ratio']:.2f} x the bound (medians "
+                   f"{b['method_median_m']:.4f} and {b['bound_median_m']:.4f} m; error above 3 x the frame's bound on "
+                   f"{100 * b['gross_error_rate']:.1f} % of frames).")
     else:
         out.append(f"- Cramér-Rao bound: {b.get('note', 'n/a')}.")
     if results.best:
