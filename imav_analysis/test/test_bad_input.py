@@ -162,3 +162,28 @@ def test_a_method_that_always_fails_and_a_bag_with_the_ekf_only(tmp_path):
     assert rc == 1 and "max-ekf-ratio" in err and "max-crb-ratio" in err
     with open(tmp_path / "b" / "table.csv", encoding="utf-8") as f:
         assert [line.split(",")[0] for line in f.read().splitlines()] == ["source", "ekf"]
+
+
+def test_images_are_counted_on_camera_info_or_sim_ticks_without_the_image_topic(tmp_path):
+    from imav_msgs.msg import SimTick
+    from sensor_msgs.msg import CameraInfo
+
+    stamps = fb.frame_stamps(30)
+    for kind in ("camera_info", "sim_tick"):
+        with fb.open_bag(tmp_path / f"{kind}.bag") as bag:
+            fb.write_ground_truth(bag, 30)
+            fb.write_pnp_frames(bag, stamps[:4], {"offset": ke.offset})
+            fb.write_detections(bag, fb.NAMES.landmarks, stamps[0], [fb.landmark("door", ke.TRUE_CORNERS)])
+            for ns in stamps:
+                if kind == "camera_info":
+                    msg, topic = CameraInfo(), fb.NAMES.front_camera_info
+                else:
+                    msg, topic = SimTick(image_published=ns != stamps[-1]), fb.NAMES.sim_tick
+                msg.header.stamp = fb.stamp(ns)
+                bag.write(topic, msg, fb.stamp(ns))
+        assert analyze(tmp_path / f"{kind}.bag", "--no-figures", "--out", tmp_path / kind)[0] == 0
+        with open(tmp_path / kind / "results.json", encoding="utf-8") as f:
+            d = json.load(f)["detector"]
+        images = len(stamps) - (kind == "sim_tick")
+        assert (d["images"], d["frames_with_landmark"], d["rate"]) == (images, 1, pytest.approx(1 / images))
+        assert d["images_counted_on"] == (fb.NAMES.front_camera_info if kind == "camera_info" else fb.NAMES.sim_tick)

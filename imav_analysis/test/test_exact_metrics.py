@@ -106,7 +106,8 @@ def test_detector_rate_and_corner_error(analysed):
     _, doc = analysed
     d = doc["detector"]
     seen = sum(1 for k in range(ke.N_FRAMES) if ke.detected(k))
-    assert (d["images"], d["frames_with_landmark"], d["images_counted_on"]) == (ke.N_FRAMES, seen, "camera")
+    assert (d["images"], d["frames_with_landmark"]) == (ke.N_FRAMES, seen)
+    assert d["images_counted_on"] == fb.NAMES.front_image
     assert d["rate"] == pytest.approx(seen / ke.N_FRAMES, abs=TOL)
     c = doc["corners"]
     three = sum(1 for k in range(ke.N_FRAMES) if ke.detected(k) and k % 4 == 1)

@@ -18,6 +18,8 @@ POSE_COV = "geometry_msgs/PoseWithCovarianceStamped"
 DETECTIONS = "imav_msgs/LandmarkDetections"
 FILTER_STATUS = "imav_msgs/FilterStatus"
 IMAGE = "sensor_msgs/Image"
+CAMERA_INFO = "sensor_msgs/CameraInfo"
+SIM_TICK = "imav_msgs/SimTick"
 
 
 def _stamp_ns(header):
@@ -80,6 +82,7 @@ class BagData:
         self.detector_processing_ms = []
         self.gt_corners = {}            # stamp ns -> {id: Landmark}
         self.image_stamps_ns = np.zeros(0, dtype=np.int64)
+        self.image_source = ""          # the topic the images were counted on
         self.image_latency = []
 
 
@@ -102,7 +105,8 @@ def _check_topics(path, topics, names, required):
         missing.append(f"one of {names.pnp_frame} ({PNP_FRAME}), {names.pnp_pose('<method>')} ({POSE_COV}), "
                        f"{names.ekf_odom} ({ODOMETRY})")
     for t, expected in ((names.landmarks, DETECTIONS), (names.gt_corners, DETECTIONS),
-                        (names.ekf_status, FILTER_STATUS), (names.front_image, IMAGE)):
+                        (names.ekf_status, FILTER_STATUS), (names.front_image, IMAGE),
+                        (names.front_camera_info, CAMERA_INFO), (names.sim_tick, SIM_TICK)):
         typed(t, expected)
     for t in required:
         if not topics.get(t, (None, 0))[1]:
@@ -185,14 +189,7 @@ def _read_messages(bag, data, names, has_pnp_frame, pose_topics):
             series = pnp.setdefault(method, _PoseSeries(method))
             series.add(_stamp_ns(msg.header), msg.pose.pose, received)
 
-    if names.front_image in data.topics:
-        stamps, latency = [], []
-        for _, raw, t in bag.read_messages(topics=[names.front_image], raw=True):
-            _, secs, nsecs = struct.unpack_from("<III", raw[1], 0)  # Header: seq, stamp
-            stamps.append(secs * 1_000_000_000 + nsecs)
-            latency.append((t.to_nsec() - stamps[-1]) * 1e-9)
-        data.image_stamps_ns = np.asarray(stamps, dtype=np.int64)
-        data.image_latency = latency
+    _read_image_stamps(bag, data, names)
 
     data.ground_truth = gt.trajectory()
     if len(data.ground_truth) == 0:
@@ -203,6 +200,24 @@ def _read_messages(bag, data, names, has_pnp_frame, pose_topics):
     if ekf.t or ekf.non_finite:
         data.ekf = ekf.trajectory()
         data.ekf_non_finite = ekf.non_finite
+
+
+def _read_image_stamps(bag, data, names):
+    """Stamps of the images the camera published: from the image topic, else camera_info (one per
+    image), else the simulator's ticks that carried an image. Read raw: both messages open with
+    their Header (seq, stamp), and a bag of images is gigabytes of pixels nobody needs here."""
+    for topic in (names.front_image, names.front_camera_info):
+        if data.topics.get(topic, (None, 0))[1]:
+            stamps, latency = [], []
+            for _, raw, t in bag.read_messages(topics=[topic], raw=True):
+                _, secs, nsecs = struct.unpack_from("<III", raw[1], 0)
+                stamps.append(secs * 1_000_000_000 + nsecs)
+                latency.append((t.to_nsec() - stamps[-1]) * 1e-9)
+            data.image_stamps_ns, data.image_latency, data.image_source = np.asarray(stamps, np.int64), latency, topic
+            return
+    if data.topics.get(names.sim_tick, (None, 0))[1]:
+        stamps = [_stamp_ns(m.header) for _, m, _ in bag.read_messages(topics=[names.sim_tick]) if m.image_published]
+        data.image_stamps_ns, data.image_source = np.asarray(stamps, np.int64), names.sim_tick
 
 
 def _plain(value):

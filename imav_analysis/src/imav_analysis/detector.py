@@ -5,13 +5,14 @@ from .metrics import latency_stats
 
 
 def detection_rate(data):
-    """Images with at least one landmark over images. The images are counted on the camera topic
-    when the bag holds it, else by the detector's messages (it publishes one for every image)."""
+    """Images with at least one landmark over images. The images are counted on the camera (image,
+    camera_info or the simulator's ticks) when the bag holds it, else by the detector's messages
+    (it publishes one for every image it receives)."""
     with_landmark = sum(1 for lms in data.detections.values() if lms)
     images = len(np.unique(data.image_stamps_ns)) if len(data.image_stamps_ns) else len(data.detections)
     return {
         "images": int(images),
-        "images_counted_on": "camera" if len(data.image_stamps_ns) else "detector",
+        "images_counted_on": data.image_source if len(data.image_stamps_ns) else "detector's messages",
         "detector_frames": len(data.detections),
         "frames_with_landmark": with_landmark,
         "rate": with_landmark / images if images else None,

@@ -39,6 +39,8 @@ class Names:
         "ekf_odom": "kEkfOdom",
         "ekf_status": "kEkfStatus",
         "front_image": "kFrontImage",
+        "front_camera_info": "kFrontCameraInfo",
+        "sim_tick": "kSimTick",
     }
 
     def __init__(self, header_path=None, namespace=""):
