@@ -19,6 +19,7 @@ safety:
   align_speed_tolerance: 0.15  # m/s
   align_yaw_tolerance_deg: 5.0
   search_yaw_rate: 0.15        # fraction of the yaw-rate limit (15 deg/s) while sweeping
+  search_backoff: 1.0          # m: searching, back away from the façade to see more of it
 
 # Cascaded position controller (see include/imav_mission/controller.h).
 controller:
@@ -26,7 +27,7 @@ controller:
   kp_vel_xy: 1.8
   ki_vel_xy: 0.3
   integral_limit: 0.5
-  drag_ff: 0.3
+  drag_ff: 1.0
   max_speed_xy: 0.8
   kp_z: 1.2
   max_speed_z: 0.5
@@ -36,7 +37,9 @@ controller:
 behaviours:
   - take_off: {timeout_s: 10.0}
   - find_facade: {timeout_s: 30.0, yaw_deg: 0.0}
-  - align_with_entry: {distance: 3.0, speed: 0.8, tolerance: 0.15, timeout_s: 45.0}
+  # 3 m in front of the window keeps its whole frame in the camera's +-18 deg vertical view; the
+  # door's frame is 2.1 m tall from the floor, so it needs 4 m with the camera at its centre height.
+  - align_with_entry: {distance: 3.0, door_distance: 4.0, speed: 0.8, tolerance: 0.15, timeout_s: 45.0}
   - cross_entry: {speed: 0.4, beyond: 1.0, timeout_s: 30.0}
   - go_to_point_inside: {point: landing_zone_centre, altitude: 1.2, speed: 0.4, tolerance: 0.15, timeout_s: 30.0}
   - land: {}

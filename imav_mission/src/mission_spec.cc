@@ -30,9 +30,10 @@ class Fields {
       if (!read_.count(name)) Fail(key_ + "." + name, "unknown key");
     }
   }
-  void Number(const std::string& name, double* value, double min = -1e300) {
+  // False when the key is absent (the value keeps its default).
+  bool Number(const std::string& name, double* value, double min = -1e300) {
     read_.insert(name);
-    if (!node_ || !node_.IsMap() || !node_[name]) return;
+    if (!node_ || !node_.IsMap() || !node_[name]) return false;
     try {
       *value = node_[name].as<double>();
     } catch (const YAML::Exception&) {
@@ -40,10 +41,10 @@ class Fields {
     }
     if (!std::isfinite(*value)) Fail(key_ + "." + name, "must be finite");
     if (*value < min) Fail(key_ + "." + name, "must be >= " + std::to_string(min));
+    return true;
   }
   void Positive(const std::string& name, double* value) {
-    Number(name, value);
-    if (*value <= 0.0) Fail(key_ + "." + name, "must be > 0");
+    if (Number(name, value) && *value <= 0.0) Fail(key_ + "." + name, "must be > 0");
   }
   void Text(const std::string& name, std::string* value) {
     read_.insert(name);
@@ -105,6 +106,8 @@ Behaviour ParseBehaviour(const YAML::Node& item, const std::string& key, const A
       break;
     case BehaviourType::kAlignWithEntry:
       f.Positive("distance", &b.distance);
+      f.Positive("door_distance", &b.door_distance);
+      f.Positive("window_distance", &b.window_distance);
       f.Positive("speed", &b.speed);
       f.Positive("tolerance", &b.tolerance);
       break;
@@ -143,6 +146,11 @@ void CheckOrder(const std::vector<Behaviour>& behaviours) {
 }
 
 }  // namespace
+
+double AlignDistance(const Behaviour& align, const std::string& entry) {
+  const double specific = entry == "door" ? align.door_distance : entry == "window" ? align.window_distance : -1.0;
+  return specific > 0.0 ? specific : align.distance;
+}
 
 const char* BehaviourName(BehaviourType type) {
   for (const auto& [name, t] : Types()) {
@@ -191,6 +199,7 @@ MissionSpec ParseMissionSpec(const std::string& yaml_text, const Arena& arena) {
     f.Positive("align_speed_tolerance", &s.align_speed_tolerance);
     f.Positive("align_yaw_tolerance_deg", &s.align_yaw_tolerance_deg);
     f.Positive("search_yaw_rate", &s.search_yaw_rate);
+    f.Number("search_backoff", &s.search_backoff, 0.0);
     if (s.search_yaw_rate > 1.0) Fail("safety.search_yaw_rate", "is a fraction of the yaw limit: at most 1");
     f.Finish();
   }

@@ -230,9 +230,11 @@ void StateMachine::EnterHoldSearch(const Observation& obs) {
   Decide(obs.t, Fmt("no landmark in view for %.1f s before the entry: hold and search", spec_.safety.landmark_lost_s));
   Enter(MissionState::kHoldSearch, obs.t);
   resume_state_ = resume;
+  // Search: back away from the façade, facing it, so a wider part of it comes into view.
   target_ = Target{};
-  target_.position = obs.estimate.position;
-  target_.yaw = 0.0;  // facing +x, the façade
+  target_.position = obs.estimate.position + Arena::FacadeNormal() * spec_.safety.search_backoff;
+  target_.yaw = 0.0;
+  target_.max_speed_xy = 0.3;
 }
 
 Output StateMachine::StepAlign(const Observation& obs) {
@@ -244,7 +246,7 @@ Output StateMachine::StepAlign(const Observation& obs) {
   }
   const Eigen::Vector3d centre = NamedPoint(arena_, entry_);
   target_ = Target{};
-  target_.position = centre + Arena::FacadeNormal() * b.distance;
+  target_.position = centre + Arena::FacadeNormal() * AlignDistance(b, entry_);
   target_.yaw = 0.0;
   target_.max_speed_xy = b.speed;
 

@@ -19,7 +19,7 @@ struct ControllerGains {
   double kp_vel_xy = 1.8;        // 1/s: velocity error -> acceleration
   double ki_vel_xy = 0.3;        // 1/s^2: integral of the velocity error -> acceleration
   double integral_limit = 0.5;   // m/s^2: the most acceleration the integral may hold
-  double drag_ff = 0.3;          // 1/s: acceleration that sustains a velocity against drag
+  double drag_ff = 1.0;          // 1/s: acceleration that sustains a velocity against drag
   double max_speed_xy = 0.8;     // m/s: horizontal speed set-point limit
   double kp_z = 1.2;             // 1/s: altitude error -> vertical speed
   double max_speed_z = 0.5;      // m/s

@@ -29,6 +29,8 @@ struct Behaviour {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // that point, resolved (z from `altitude`)
   double altitude = 1.5;     // m: flight altitude of go_to_point(_inside)
   double distance = 3.0;     // m: align_with_entry, how far in front of the façade
+  double door_distance = -1.0;    // m: the same for the door (< 0: `distance`); the door's frame is
+  double window_distance = -1.0;  // taller, so it needs more distance to stay whole in the view
   double speed = 0.4;        // m/s: cross_entry and go_to legs, the most horizontal speed
   double beyond = 1.0;       // m: cross_entry ends this far past the wall's inner face
   double tolerance = 0.15;   // m: a point counts as reached within this distance
@@ -49,7 +51,11 @@ struct Safety {
   double align_speed_tolerance = 0.15;  // m/s
   double align_yaw_tolerance_deg = 5.0;
   double search_yaw_rate = 0.15;      // fraction of the yaw limit while sweeping for the façade
+  double search_backoff = 1.0;        // m: hold_search backs away from the façade by this much
 };
+
+// align_with_entry's distance for `entry`.
+double AlignDistance(const Behaviour& align, const std::string& entry);
 
 struct MissionSpec {
   std::string preferred_entry = "window";  // "window" or "door"

@@ -3,7 +3,8 @@
 //
 // States: take_off -> find_facade -> [go_to_point] -> align_with_entry -> cross_entry ->
 // go_to_point_inside -> land -> done, following the spec's behaviours, plus the safety states
-//   hold_search:     the landmarks were lost before the entry; hold and look, resume when seen;
+//   hold_search:     the landmarks were lost before the entry; back away facing the façade,
+//                    resume when one is seen again;
 //   emergency_hover: the EKF is lost or the camera stream stopped; hover, then land;
 // and every failure (timeouts included) ends in land, then done, with its reason kept.
 #pragma once
