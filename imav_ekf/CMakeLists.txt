@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.16)
+project(imav_ekf)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib geometry_msgs sensor_msgs nav_msgs tf2_ros
+  imav_msgs imav_common)
+find_package(Eigen3 REQUIRED)
+find_package(benchmark REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES imav_ekf
+  CATKIN_DEPENDS roscpp nodelet geometry_msgs sensor_msgs nav_msgs tf2_ros imav_msgs imav_common
+  DEPENDS EIGEN3
+)
+
+# The ROS-free core: the filter, its models and its history.
+add_library(imav_ekf src/attitude_init.cc src/filter.cc src/measurements.cc src/params.cc src/propagation.cc
+  src/state.cc src/updates.cc)
+target_include_directories(imav_ekf PUBLIC include ${EIGEN3_INCLUDE_DIR})
+imav_strict(imav_ekf)
+
+# Benchmark: prediction, pose update, delayed pose with re-propagation.
+add_executable(imav_ekf_benchmark benchmarks/filter_benchmark.cc)
+target_link_libraries(imav_ekf_benchmark imav_ekf benchmark::benchmark)
+imav_strict(imav_ekf_benchmark)
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(imav_ekf_test test/so3_test.cc test/models_test.cc test/history_test.cc test/lifecycle_test.cc
+    test/consistency_test.cc test/synthetic.cc)
+  target_link_libraries(imav_ekf_test imav_ekf gtest_main)
+  imav_strict(imav_ekf_test)
+endif()

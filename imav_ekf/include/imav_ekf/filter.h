@@ -1,0 +1,143 @@
+// The error-state EKF with a delayed-measurement history.
+//
+// Timeline. The filter keeps one node per IMU sample of the last history_length seconds: the
+// sample and the state, covariance and update statistics after it. A measurement is stored in a
+// list sorted by (stamp, kind, value). The node of sample k is computed from node k-1 alone by
+// Step: propagate to each stored measurement's stamp in (t_{k-1}, t_k] (the IMU linearly
+// interpolated there), update, then propagate to t_k. A measurement at or before the latest IMU
+// re-runs Step from the node before its stamp to now; a newer one waits in the list until the IMU
+// reaches it; one at or before the oldest node is dropped (counted). Since every node is a
+// function of its predecessor and of the measurements in its interval only, the same inputs give
+// bit-identical estimates whatever order they arrive in (as long as none falls out of the history).
+// An exact duplicate (same stamp, kind and value) is dropped and counted; different values with
+// the same stamp are all fused, in value order.
+//
+// Life cycle. UNINITIALISED until the first valid pose that the IMU has reached: position and yaw
+// come from it; roll and pitch from the mean accelerometer over init.at_rest_window before it when
+// the drone was at rest there, else from the pose too. RUNNING then. LOST when
+// health.lost_after_pose_rejections consecutive poses (in stamp order) fail their gate, the
+// position sigma exceeds health.lost_position_sigma, or the state turns non-finite: the history
+// and stored measurements are dropped, the bias estimates kept, and the next valid pose
+// re-initialises (as above; in flight the attitude then comes from the pose). IMU time going back
+// by more than health.time_jump_reset (a simulator restart) resets everything to UNINITIALISED.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "imav_ekf/measurements.h"
+#include "imav_ekf/params.h"
+#include "imav_ekf/state.h"
+#include "imav_ekf/updates.h"
+
+namespace imav::ekf {
+
+enum class FilterState : uint8_t { kUninitialised = 0, kRunning = 1, kLost = 2 };
+enum class Input : uint8_t { kPose = 0, kAltitude = 1, kVelocity = 2 };
+constexpr int kNumInputs = 3;
+const char* InputName(Input input);
+
+// What happened to one input when it was handed in.
+enum class InputResult : uint8_t {
+  kApplied,      // fused (or, for the IMU, predicted); see accepted for the gate's verdict
+  kQueued,       // newer than the latest IMU (or waiting for initialisation): applied later
+  kInitialised,  // this pose (re)initialised the filter
+  kDropped,      // too old, duplicate, queue full or input disabled: see message
+  kRefused,      // invalid values: see message
+  kReset,        // IMU time went back: the filter restarted (the sample begins the new run)
+};
+
+struct InputReport {
+  InputResult result = InputResult::kApplied;
+  bool accepted = false;  // for kApplied measurements: passed the gate
+  std::string message;    // why, for anything but a plain kApplied
+};
+
+// Cumulative update statistics; part of every node so that a replay recomputes them exactly.
+struct UpdateStats {
+  std::array<uint32_t, kNumInputs> accepted{};
+  std::array<uint32_t, kNumInputs> rejected{};
+  std::array<uint32_t, kNumInputs> skipped{};  // the model did not apply (sonar too tilted)
+  std::array<UpdateOutcome, kNumInputs> last{};
+  std::array<double, kNumInputs> last_stamp{};
+  uint32_t consecutive_pose_rejections = 0;
+};
+
+struct FilterCounters {
+  UpdateStats updates;
+  uint32_t dropped_too_old = 0;
+  uint32_t duplicates = 0;
+  uint32_t refused = 0;
+  uint32_t queue_full = 0;
+  uint32_t resets = 0;  // LOST transitions and time-jump restarts
+};
+
+struct Estimate {
+  double t = 0.0;
+  NominalState x;
+  Cov15 P = Cov15::Zero();
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // body, bias-corrected, rad/s
+};
+
+class Ekf {
+ public:
+  // Throws std::invalid_argument when Validate(params) is not empty.
+  explicit Ekf(const FilterParams& params);
+
+  InputReport AddImu(const ImuSample& sample);
+  InputReport AddPose(PoseMeasurement m);
+  InputReport AddAltitude(const AltitudeMeasurement& m);
+  InputReport AddVelocity(const VelocityMeasurement& m);
+
+  FilterState state() const { return state_; }
+  const std::string& state_reason() const { return state_reason_; }  // why the last change
+  // The estimate at the latest IMU sample; meaningful only while state() == kRunning.
+  Estimate estimate() const;
+  FilterCounters counters() const;
+  const FilterParams& params() const { return params_; }
+
+ private:
+  struct Node {
+    ImuSample imu;
+    NominalState x;
+    Cov15 P;
+    UpdateStats stats;
+  };
+  struct Stored {
+    double t;
+    Input kind;
+    PoseMeasurement pose;
+    AltitudeMeasurement altitude;
+    VelocityMeasurement velocity;
+    std::vector<double> key;  // values, for a deterministic order among equal stamps
+    bool accepted = false;    // the gate's verdict in the latest Step that applied it
+  };
+
+  InputReport AddMeasurement(Stored m);
+  Node Step(const Node& from, const ImuSample& to);
+  UpdateOutcome Apply(const Stored& m, NominalState& x, Cov15& P) const;
+  void Replay(size_t from_index);
+  bool TryInitialise(std::string* message);
+  void Trim();
+  void CheckHealth();
+  void GoLost(const std::string& why);
+  void Restart(const std::string& why);
+  double OldestUsableStamp() const;
+
+  FilterParams params_;
+  FilterState state_ = FilterState::kUninitialised;
+  std::string state_reason_ = "waiting for the first pose";
+  std::deque<Node> nodes_;             // while running: one per IMU sample of the history
+  std::deque<ImuSample> imu_;          // raw IMU of the history, in every state
+  std::vector<Stored> measurements_;   // sorted by (t, kind, key)
+  FilterCounters counters_;            // counts outside the nodes
+  UpdateStats carried_stats_;          // the statistics across a LOST re-initialisation
+  bool have_kept_biases_ = false;      // after LOST: biases and their covariance survive
+  NominalState kept_biases_;
+  Eigen::Matrix<double, 6, 6> kept_bias_cov_ = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
+}  // namespace imav::ekf

@@ -1,0 +1,352 @@
+#include "imav_ekf/filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "imav_ekf/attitude_init.h"
+#include "imav_ekf/propagation.h"
+
+namespace imav::ekf {
+namespace {
+
+// The key that orders stored measurements: stamp, then kind, then values.
+bool StoredLess(double ta, Input ka, const std::vector<double>& va, double tb, Input kb,
+                const std::vector<double>& vb) {
+  if (ta != tb) return ta < tb;
+  if (ka != kb) return ka < kb;
+  return va < vb;
+}
+
+std::string Seconds(double s) {
+  std::ostringstream o;
+  o.precision(3);
+  o << std::fixed << s << " s";
+  return o.str();
+}
+
+}  // namespace
+
+const char* InputName(Input input) {
+  switch (input) {
+    case Input::kPose: return "pose";
+    case Input::kAltitude: return "altitude";
+    case Input::kVelocity: return "velocity";
+  }
+  return "?";
+}
+
+Ekf::Ekf(const FilterParams& params) : params_(params) {
+  const std::string error = Validate(params);
+  if (!error.empty()) throw std::invalid_argument("imav_ekf parameters: " + error);
+}
+
+Estimate Ekf::estimate() const {
+  Estimate e;
+  if (nodes_.empty()) return e;
+  const Node& n = nodes_.back();
+  e.t = n.imu.t;
+  e.x = n.x;
+  e.P = n.P;
+  e.angular_velocity = n.imu.gyro - n.x.bg;
+  return e;
+}
+
+FilterCounters Ekf::counters() const {
+  FilterCounters c = counters_;
+  c.updates = nodes_.empty() ? carried_stats_ : nodes_.back().stats;
+  return c;
+}
+
+InputReport Ekf::AddImu(const ImuSample& sample) {
+  InputReport report;
+  const std::string bad = CheckImu(sample);
+  if (!bad.empty()) {
+    ++counters_.refused;
+    return {InputResult::kRefused, false, bad};
+  }
+  if (!imu_.empty() && sample.t <= imu_.back().t) {
+    const double back = imu_.back().t - sample.t;
+    if (back <= params_.health.time_jump_reset) {
+      ++counters_.refused;
+      return {InputResult::kRefused, false,
+              "IMU stamp " + Seconds(sample.t) + " is not after the previous one (" + Seconds(imu_.back().t) +
+                  "): duplicate or out of order"};
+    }
+    Restart("IMU time went back by " + Seconds(back) + " (simulator restart?)");
+    report = {InputResult::kReset, false, state_reason_};
+  }
+  imu_.push_back(sample);
+  if (state_ == FilterState::kRunning) {
+    nodes_.push_back(Step(nodes_.back(), sample));
+  } else {
+    std::string message;
+    if (TryInitialise(&message)) report = {InputResult::kInitialised, false, message};
+  }
+  Trim();
+  CheckHealth();
+  return report;
+}
+
+InputReport Ekf::AddPose(PoseMeasurement m) {
+  if (!params_.pose.enabled) return {InputResult::kDropped, false, "pose fusion is disabled"};
+  const std::string bad = CheckPose(m);
+  if (!bad.empty()) {
+    ++counters_.refused;
+    return {InputResult::kRefused, false, bad};
+  }
+  Stored s{m.t, Input::kPose, m, {}, {}, {}};
+  s.key.assign(m.p.data(), m.p.data() + 3);
+  s.key.insert(s.key.end(), m.q.coeffs().data(), m.q.coeffs().data() + 4);
+  s.key.insert(s.key.end(), m.cov.data(), m.cov.data() + 36);
+  return AddMeasurement(std::move(s));
+}
+
+InputReport Ekf::AddAltitude(const AltitudeMeasurement& m) {
+  if (!params_.altitude.enabled) return {InputResult::kDropped, false, "altitude fusion is disabled"};
+  const std::string bad = CheckAltitude(m, params_.altitude);
+  if (!bad.empty()) {
+    ++counters_.refused;
+    return {InputResult::kRefused, false, bad};
+  }
+  Stored s{m.t, Input::kAltitude, {}, m, {}, {m.range}};
+  return AddMeasurement(std::move(s));
+}
+
+InputReport Ekf::AddVelocity(const VelocityMeasurement& m) {
+  if (!params_.velocity.enabled) return {InputResult::kDropped, false, "velocity fusion is disabled"};
+  const std::string bad = CheckVelocity(m);
+  if (!bad.empty()) {
+    ++counters_.refused;
+    return {InputResult::kRefused, false, bad};
+  }
+  Stored s{m.t, Input::kVelocity, {}, {}, m, {m.v_body.x(), m.v_body.y(), m.v_body.z()}};
+  return AddMeasurement(std::move(s));
+}
+
+double Ekf::OldestUsableStamp() const {
+  if (state_ == FilterState::kRunning) return nodes_.front().imu.t;
+  return imu_.empty() ? -std::numeric_limits<double>::infinity() : imu_.front().t;
+}
+
+InputReport Ekf::AddMeasurement(Stored m) {
+  const char* name = InputName(m.kind);
+  const double oldest = OldestUsableStamp();
+  if (m.t <= oldest) {
+    ++counters_.dropped_too_old;
+    return {InputResult::kDropped, false,
+            std::string(name) + " at " + Seconds(m.t) + " is older than the history (oldest " + Seconds(oldest) +
+                ", history_length " + Seconds(params_.history_length) + ")"};
+  }
+  const auto pos = std::lower_bound(measurements_.begin(), measurements_.end(), m, [](const Stored& a, const Stored& b) {
+    return StoredLess(a.t, a.kind, a.key, b.t, b.kind, b.key);
+  });
+  if (pos != measurements_.end() && pos->t == m.t && pos->kind == m.kind && pos->key == m.key) {
+    ++counters_.duplicates;
+    return {InputResult::kDropped, false, std::string(name) + " at " + Seconds(m.t) + " is a duplicate"};
+  }
+  const double latest_imu = imu_.empty() ? -std::numeric_limits<double>::infinity() : imu_.back().t;
+  const bool waits = state_ != FilterState::kRunning || m.t > latest_imu;
+  if (waits) {
+    const auto pending = std::count_if(measurements_.begin(), measurements_.end(),
+                                       [latest_imu](const Stored& s) { return s.t > latest_imu; });
+    if (pending >= params_.max_pending) {
+      ++counters_.queue_full;
+      return {InputResult::kDropped, false,
+              std::string(name) + " at " + Seconds(m.t) + " dropped: " + std::to_string(pending) +
+                  " measurements already wait for the IMU (max_pending)"};
+    }
+  }
+  const double t = m.t;
+  const size_t index = static_cast<size_t>(pos - measurements_.begin());
+  measurements_.insert(pos, std::move(m));
+
+  if (state_ != FilterState::kRunning) {
+    std::string message;
+    if (TryInitialise(&message)) {
+      Trim();
+      CheckHealth();
+      return {InputResult::kInitialised, true, message};
+    }
+    return {InputResult::kQueued, false, std::string(name) + " waits: " + state_reason_};
+  }
+  if (t > latest_imu) return {InputResult::kQueued, false, {}};
+
+  // Re-run from the last node before the stamp to now.
+  const auto after = std::lower_bound(nodes_.begin(), nodes_.end(), t,
+                                      [](const Node& n, double stamp) { return n.imu.t < stamp; });
+  Replay(static_cast<size_t>(after - nodes_.begin()) - 1);
+  InputReport report{InputResult::kApplied, measurements_[index].accepted, {}};
+  CheckHealth();
+  return report;
+}
+
+Ekf::Node Ekf::Step(const Node& from, const ImuSample& to) {
+  Node n{to, from.x, from.P, from.stats};
+  ImuSample at = from.imu;
+  auto it = std::upper_bound(measurements_.begin(), measurements_.end(), from.imu.t,
+                             [](double stamp, const Stored& s) { return stamp < s.t; });
+  for (; it != measurements_.end() && it->t <= to.t; ++it) {
+    const ImuSample there = Interpolate(from.imu, to, it->t);
+    Propagate(n.x, n.P, at, there, params_.imu, params_.gravity);
+    at = there;
+    const UpdateOutcome out = Apply(*it, n.x, n.P);
+    const int k = static_cast<int>(it->kind);
+    it->accepted = out.accepted;
+    if (!out.used) {
+      ++n.stats.skipped[k];
+      continue;
+    }
+    n.stats.last[k] = out;
+    n.stats.last_stamp[k] = it->t;
+    if (out.accepted) {
+      ++n.stats.accepted[k];
+    } else {
+      ++n.stats.rejected[k];
+    }
+    if (it->kind == Input::kPose) {
+      n.stats.consecutive_pose_rejections = out.accepted ? 0 : n.stats.consecutive_pose_rejections + 1;
+    }
+  }
+  Propagate(n.x, n.P, at, to, params_.imu, params_.gravity);
+  return n;
+}
+
+UpdateOutcome Ekf::Apply(const Stored& m, NominalState& x, Cov15& P) const {
+  switch (m.kind) {
+    case Input::kPose: return UpdatePose(x, P, m.pose, params_.pose);
+    case Input::kAltitude: return UpdateAltitude(x, P, m.altitude, params_.altitude);
+    case Input::kVelocity: return UpdateVelocity(x, P, m.velocity, params_.velocity);
+  }
+  return {};
+}
+
+void Ekf::Replay(size_t from_index) {
+  for (size_t k = from_index + 1; k < nodes_.size(); ++k) nodes_[k] = Step(nodes_[k - 1], nodes_[k].imu);
+}
+
+bool Ekf::TryInitialise(std::string* message) {
+  if (imu_.empty()) return false;
+  // The earliest stored pose that the IMU has reached (older ones were trimmed away).
+  const auto pose = std::find_if(measurements_.begin(), measurements_.end(), [this](const Stored& s) {
+    return s.kind == Input::kPose && s.t >= imu_.front().t && s.t <= imu_.back().t;
+  });
+  if (pose == measurements_.end()) return false;
+  const PoseMeasurement m = pose->pose;
+  // The last IMU sample at or before the pose: the pose is taken as the state there (less than one
+  // IMU period earlier; its covariance covers that motion at flight speeds).
+  size_t j = 0;
+  while (j + 1 < imu_.size() && imu_[j + 1].t <= m.t) ++j;
+
+  Node n;
+  n.imu = imu_[j];
+  n.x.p = m.p;
+  n.P.setZero();
+  const Matrix6d R = PoseNoise(m, params_.pose);
+  n.P.block<3, 3>(kP, kP) = R.block<3, 3>(0, 0);
+  if (have_kept_biases_) {
+    n.x.bg = kept_biases_.bg;
+    n.x.ba = kept_biases_.ba;
+    n.P.block<6, 6>(kBg, kBg) = kept_bias_cov_;
+  } else {
+    n.P.block<3, 3>(kBg, kBg).diagonal().setConstant(params_.init.gyro_bias_sigma * params_.init.gyro_bias_sigma);
+    n.P.block<3, 3>(kBa, kBa).diagonal().setConstant(params_.init.accel_bias_sigma * params_.init.accel_bias_sigma);
+  }
+  Eigen::Vector3d f;
+  const bool at_rest = MeanForceAtRest(imu_, n.imu.t, params_.init, params_.gravity, &f);
+  double v_sigma = params_.init.velocity_sigma_moving;
+  std::string how;
+  if (at_rest) {
+    n.x.q = LevelledAttitude(f - n.x.ba, YawOf(m.q));
+    const double tilt2 = params_.init.tilt_sigma * params_.init.tilt_sigma;
+    n.P.block<3, 3>(kTh, kTh).diagonal() << tilt2, tilt2, R(5, 5);  // body ~ world axes when level
+    v_sigma = params_.init.velocity_sigma_at_rest;
+    how = "roll/pitch from the accelerometer at rest, position and yaw from the pose";
+  } else {
+    n.x.q = m.q;
+    const Eigen::Matrix3d Rt = m.q.toRotationMatrix().transpose();
+    n.P.block<3, 3>(kTh, kTh) = Rt * R.block<3, 3>(3, 3) * Rt.transpose();  // world axes -> body axes
+    how = "position and attitude from the pose (not at rest)";
+  }
+  n.P.block<3, 3>(kV, kV).diagonal().setConstant(v_sigma * v_sigma);
+  n.stats = carried_stats_;
+  n.stats.consecutive_pose_rejections = 0;
+  ++n.stats.accepted[static_cast<int>(Input::kPose)];
+  n.stats.last_stamp[static_cast<int>(Input::kPose)] = m.t;
+
+  measurements_.erase(pose);
+  nodes_.assign(1, n);
+  for (size_t k = j + 1; k < imu_.size(); ++k) nodes_.push_back(Step(nodes_.back(), imu_[k]));
+  const bool again = state_ == FilterState::kLost;
+  state_ = FilterState::kRunning;
+  state_reason_ = (again ? "re-initialised at " : "initialised at ") + Seconds(m.t) + ": " + how;
+  *message = state_reason_;
+  return true;
+}
+
+void Ekf::Trim() {
+  if (!imu_.empty()) {
+    const double keep = std::max(params_.history_length, params_.init.at_rest_window);
+    while (imu_.size() > 2 && imu_[1].t <= imu_.back().t - keep) imu_.pop_front();
+  }
+  if (state_ == FilterState::kRunning) {
+    while (nodes_.size() > 1 && nodes_[1].imu.t <= nodes_.back().imu.t - params_.history_length) nodes_.pop_front();
+  }
+  const double oldest = OldestUsableStamp();
+  const auto keep_from = std::upper_bound(measurements_.begin(), measurements_.end(), oldest,
+                                          [](double stamp, const Stored& s) { return stamp < s.t; });
+  measurements_.erase(measurements_.begin(), keep_from);
+}
+
+void Ekf::CheckHealth() {
+  if (state_ != FilterState::kRunning) return;
+  const Node& n = nodes_.back();
+  if (!IsFinite(n.x) || !n.P.allFinite()) {
+    GoLost("the state became non-finite");
+    return;
+  }
+  const int limit = params_.health.lost_after_pose_rejections;
+  if (n.stats.consecutive_pose_rejections >= static_cast<uint32_t>(limit)) {
+    GoLost(std::to_string(n.stats.consecutive_pose_rejections) + " consecutive poses failed the gate");
+    return;
+  }
+  const double sigma = PositionSigmaMax(n.P);
+  if (sigma > params_.health.lost_position_sigma) {
+    std::ostringstream o;
+    o << "position sigma " << sigma << " m exceeds lost_position_sigma " << params_.health.lost_position_sigma << " m";
+    GoLost(o.str());
+  }
+}
+
+void Ekf::GoLost(const std::string& why) {
+  const Node& n = nodes_.back();
+  have_kept_biases_ = IsFinite(n.x) && n.P.block<6, 6>(kBg, kBg).allFinite();
+  if (have_kept_biases_) {
+    kept_biases_ = n.x;
+    kept_bias_cov_ = n.P.block<6, 6>(kBg, kBg);
+  }
+  carried_stats_ = n.stats;
+  carried_stats_.consecutive_pose_rejections = 0;
+  nodes_.clear();
+  measurements_.clear();  // the poses that lost it must not re-initialise it
+  ++counters_.resets;
+  state_ = FilterState::kLost;
+  state_reason_ = "lost: " + why + "; waiting for the next valid pose";
+}
+
+void Ekf::Restart(const std::string& why) {
+  const uint32_t resets = counters_.resets + 1;
+  nodes_.clear();
+  imu_.clear();
+  measurements_.clear();
+  counters_ = FilterCounters{};
+  counters_.resets = resets;
+  carried_stats_ = UpdateStats{};
+  have_kept_biases_ = false;
+  state_ = FilterState::kUninitialised;
+  state_reason_ = "restarted: " + why + "; waiting for the first pose";
+}
+
+}  // namespace imav::ekf

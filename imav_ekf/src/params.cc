@@ -1,0 +1,71 @@
+#include "imav_ekf/params.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace imav::ekf {
+namespace {
+
+// Appends "name = value must be ..." to out when ok is false.
+void Require(std::ostringstream& out, bool ok, const char* name, double value, const char* rule) {
+  if (!ok) out << (out.tellp() > 0 ? "; " : "") << name << " = " << value << " must be " << rule;
+}
+
+bool Positive(double v) { return std::isfinite(v) && v > 0.0; }
+bool NonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
+
+}  // namespace
+
+double ChiSquare99(int dof) {
+  static constexpr double kTable[] = {6.635, 9.210, 11.345, 13.277, 15.086, 16.812};
+  return kTable[std::min(std::max(dof, 1), 6) - 1];
+}
+
+std::string Validate(const FilterParams& p) {
+  std::ostringstream e;
+  Require(e, Positive(p.gravity), "gravity", p.gravity, "> 0");
+  Require(e, Positive(p.history_length), "history_length", p.history_length, "> 0");
+  Require(e, p.max_pending > 0, "max_pending", p.max_pending, "> 0");
+  Require(e, Positive(p.imu.gyro_noise_density), "gyro_noise_density", p.imu.gyro_noise_density, "> 0");
+  Require(e, Positive(p.imu.gyro_bias_random_walk), "gyro_bias_random_walk", p.imu.gyro_bias_random_walk, "> 0");
+  Require(e, Positive(p.imu.accel_noise_density), "accel_noise_density", p.imu.accel_noise_density, "> 0");
+  Require(e, Positive(p.imu.accel_bias_random_walk), "accel_bias_random_walk", p.imu.accel_bias_random_walk, "> 0");
+  Require(e, Positive(p.init.at_rest_window), "init_at_rest_window", p.init.at_rest_window, "> 0");
+  Require(e, Positive(p.init.at_rest_accel_tolerance), "init_at_rest_accel_tolerance",
+          p.init.at_rest_accel_tolerance, "> 0");
+  Require(e, Positive(p.init.at_rest_gyro_max), "init_at_rest_gyro_max", p.init.at_rest_gyro_max, "> 0");
+  Require(e, Positive(p.init.tilt_sigma), "init_tilt_sigma", p.init.tilt_sigma, "> 0");
+  Require(e, Positive(p.init.velocity_sigma_at_rest), "init_velocity_sigma_at_rest", p.init.velocity_sigma_at_rest,
+          "> 0");
+  Require(e, Positive(p.init.velocity_sigma_moving), "init_velocity_sigma_moving", p.init.velocity_sigma_moving,
+          "> 0");
+  Require(e, Positive(p.init.gyro_bias_sigma), "init_gyro_bias_sigma", p.init.gyro_bias_sigma, "> 0");
+  Require(e, Positive(p.init.accel_bias_sigma), "init_accel_bias_sigma", p.init.accel_bias_sigma, "> 0");
+  Require(e, Positive(p.pose.position_sigma_floor), "pose_position_sigma_floor", p.pose.position_sigma_floor, "> 0");
+  Require(e, Positive(p.pose.orientation_sigma_floor), "pose_orientation_sigma_floor",
+          p.pose.orientation_sigma_floor, "> 0");
+  Require(e, std::isfinite(p.pose.gate), "pose_gate", p.pose.gate, "finite");
+  Require(e, Positive(p.altitude.sigma), "altitude_sigma", p.altitude.sigma, "> 0");
+  Require(e, NonNegative(p.altitude.min_range), "altitude_min_range", p.altitude.min_range, ">= 0");
+  Require(e, std::isfinite(p.altitude.max_range) && p.altitude.max_range > p.altitude.min_range,
+          "altitude_max_range", p.altitude.max_range, "> altitude_min_range");
+  Require(e, Positive(p.altitude.max_tilt) && p.altitude.max_tilt < 1.5, "altitude_max_tilt", p.altitude.max_tilt,
+          "in (0, 1.5) rad");
+  Require(e, std::isfinite(p.altitude.gate), "altitude_gate", p.altitude.gate, "finite");
+  Require(e, Positive(p.velocity.sigma), "velocity_sigma", p.velocity.sigma, "> 0");
+  Require(e, std::isfinite(p.velocity.gate), "velocity_gate", p.velocity.gate, "finite");
+  Require(e, p.health.lost_after_pose_rejections > 0, "lost_after_pose_rejections",
+          p.health.lost_after_pose_rejections, "> 0");
+  Require(e, Positive(p.health.lost_position_sigma), "lost_position_sigma", p.health.lost_position_sigma, "> 0");
+  Require(e, Positive(p.health.time_jump_reset), "time_jump_reset", p.health.time_jump_reset, "> 0");
+  bool any_pose_axis = false;
+  for (bool b : p.pose.mask) any_pose_axis |= b;
+  Require(e, !p.pose.enabled || any_pose_axis, "pose_mask (axes on)", 0, "at least one axis when the pose is fused");
+  bool any_velocity_axis = false;
+  for (bool b : p.velocity.mask) any_velocity_axis |= b;
+  Require(e, !p.velocity.enabled || any_velocity_axis, "velocity_mask (axes on)", 0,
+          "at least one axis when the velocity is fused");
+  return e.str();
+}
+
+}  // namespace imav::ekf

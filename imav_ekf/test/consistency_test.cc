@@ -1,0 +1,137 @@
+// Statistical consistency on synthetic flights: the filter's errors must match its covariance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "imav_ekf/filter.h"
+#include "synthetic.h"
+
+namespace imav::ekf {
+namespace {
+
+constexpr double kSettle = 2.0;  // s after the start before statistics count (initial transient)
+constexpr int kRuns = 50;
+constexpr double kDuration = 8.0;
+
+using Vec9 = Eigen::Matrix<double, 9, 1>;
+
+// Errors within 3 sigma of the filter's own variances at least 95 % of the time, per block
+// (position, velocity, attitude), over 50 seeded runs; and the Monte Carlo mean NEES (9 DoF:
+// p, v, theta) and NIS (pose 6, altitude 1, velocity 3 DoF) inside their 95 % chi-square bands.
+// For N runs of a consistent filter, N * mean NEES ~ chi2(N n): the band is
+// [chi2_0.025(N n) / N, chi2_0.975(N n) / N]. The per-instant means must fall in the band at least
+// 90 % of the time (95 % expected; neighbouring instants are correlated), and their time average
+// must lie in the band too.
+TEST(Consistency, MonteCarloErrorsNeesAndNis) {
+  const test::SensorConfig cfg;
+  const FilterParams params = test::MatchingParams(cfg);
+  const int samples = static_cast<int>((kDuration - kSettle) * 10);  // 10 Hz evaluation
+  std::vector<double> nees_sum(samples, 0.0);
+  std::array<int, 3> inside{}, total{};
+  std::map<int, std::array<double, 3>> nis_sum;   // by measurement stamp (ms): pose, altitude, velocity
+  std::map<int, std::array<int, 3>> nis_count;
+  for (int run_index = 0; run_index < kRuns; ++run_index) {
+    const test::Run run = test::MakeRun(kDuration, cfg, 1000 + run_index);
+    Ekf ekf(params);
+    std::array<double, 3> seen_stamp{-1.0, -1.0, -1.0};
+    test::Drive(ekf, run, [&](const test::Truth& truth, const Ekf& f) {
+      const double since_start = truth.t - run.truth.front().t;
+      if (since_start >= kSettle) {
+        ASSERT_EQ(f.state(), FilterState::kRunning) << "run " << run_index;
+      }
+      const FilterCounters c = f.counters();
+      for (int i = 0; i < 3; ++i) {  // record each measurement's NIS once, from its latest replay
+        if (c.updates.last_stamp[i] > seen_stamp[i] && c.updates.last[i].used) {
+          seen_stamp[i] = c.updates.last_stamp[i];
+          const int key = static_cast<int>(std::lround(seen_stamp[i] * 1000));
+          nis_sum[key][i] += c.updates.last[i].nis;
+          ++nis_count[key][i];
+        }
+      }
+      if (since_start < kSettle) return;
+      const Estimate e = f.estimate();
+      const Vec9 err = test::Error9(e.x, truth.x);
+      const Eigen::Matrix<double, 9, 9> P9 = e.P.topLeftCorner<9, 9>();
+      for (int i = 0; i < 9; ++i) {
+        inside[i / 3] += std::abs(err(i)) <= 3.0 * std::sqrt(P9(i, i));
+        ++total[i / 3];
+      }
+      const int slot = static_cast<int>(std::lround((since_start - kSettle) * 200));
+      if (slot % 20 == 0 && slot / 20 < samples) nees_sum[slot / 20] += err.dot(P9.ldlt().solve(err));
+    });
+  }
+  const char* names[] = {"position", "velocity", "attitude"};
+  for (int b = 0; b < 3; ++b) {
+    const double fraction = static_cast<double>(inside[b]) / total[b];
+    EXPECT_GE(fraction, 0.95) << names[b] << " within 3 sigma";
+    std::printf("%s within 3 sigma: %.4f\n", names[b], fraction);
+  }
+
+  const double lo = test::ChiSquareQuantile(0.025, kRuns * 9) / kRuns;
+  const double hi = test::ChiSquareQuantile(0.975, kRuns * 9) / kRuns;
+  int in_band = 0;
+  double average = 0.0;
+  for (double s : nees_sum) {
+    const double mean = s / kRuns;
+    in_band += mean >= lo && mean <= hi;
+    average += mean / samples;
+  }
+  std::printf("NEES: band [%.3f, %.3f], time-averaged mean %.3f, %d of %d instants in band\n", lo, hi, average,
+              in_band, samples);
+  EXPECT_GE(in_band, 0.9 * samples);
+  EXPECT_GE(average, lo);
+  EXPECT_LE(average, hi);
+
+  const int dofs[] = {6, 1, 3};
+  const char* inputs[] = {"pose", "altitude", "velocity"};
+  for (int i = 0; i < 3; ++i) {
+    int instants = 0, ok = 0;
+    double avg = 0.0;
+    for (const auto& [stamp, sums] : nis_sum) {
+      const int n = nis_count[stamp][i];
+      if (n < kRuns * 9 / 10 || stamp < 1000 * (1.0 + kSettle)) continue;  // every run saw it, after settling
+      const double mean = sums[i] / n;
+      const double nlo = test::ChiSquareQuantile(0.025, n * dofs[i]) / n;
+      const double nhi = test::ChiSquareQuantile(0.975, n * dofs[i]) / n;
+      ok += mean >= nlo && mean <= nhi;
+      avg += mean;
+      ++instants;
+    }
+    ASSERT_GT(instants, 0) << inputs[i];
+    avg /= instants;
+    std::printf("%s NIS: time-averaged mean %.3f (dof %d), %d of %d instants in band\n", inputs[i], avg, dofs[i], ok,
+                instants);
+    EXPECT_GE(ok, 0.9 * instants) << inputs[i];
+    EXPECT_NEAR(avg, dofs[i], 0.15 * dofs[i]) << inputs[i];
+  }
+}
+
+// Biases are observable from the pose (gyro through the attitude, accelerometer through the
+// position under rotation): after 30 s each estimate lies within 3 sigma of the true (drifting)
+// bias, and its sigma has shrunk to under a third of the initial one.
+TEST(Consistency, BiasesConvergeToTheTruth) {
+  test::SensorConfig cfg;
+  cfg.gyro_bias0 = Eigen::Vector3d(0.008, -0.006, 0.005);
+  cfg.accel_bias0 = Eigen::Vector3d(0.12, -0.09, 0.1);
+  const FilterParams params = test::MatchingParams(cfg);
+  const test::Run run = test::MakeRun(30.0, cfg, 7);
+  Ekf ekf(params);
+  test::Drive(ekf, run, [](const test::Truth&, const Ekf&) {});
+  ASSERT_EQ(ekf.state(), FilterState::kRunning);
+  const Estimate e = ekf.estimate();
+  const test::Truth& truth = run.truth.back();
+  for (int i = 0; i < 3; ++i) {
+    const double sg = std::sqrt(e.P(kBg + i, kBg + i)), sa = std::sqrt(e.P(kBa + i, kBa + i));
+    EXPECT_LE(std::abs(e.x.bg(i) - truth.x.bg(i)), 3.0 * sg) << "gyro bias axis " << i;
+    EXPECT_LE(std::abs(e.x.ba(i) - truth.x.ba(i)), 3.0 * sa) << "accel bias axis " << i;
+    EXPECT_LT(sg, params.init.gyro_bias_sigma / 3.0) << i;
+    EXPECT_LT(sa, params.init.accel_bias_sigma / 3.0) << i;
+    std::printf("axis %d: gyro bias %.5f (true %.5f, sigma %.5f), accel bias %.4f (true %.4f, sigma %.4f)\n", i,
+                e.x.bg(i), truth.x.bg(i), sg, e.x.ba(i), truth.x.ba(i), sa);
+  }
+}
+
+}  // namespace
+}  // namespace imav::ekf
