@@ -111,7 +111,7 @@ std::string Prepare(const PnpProblem& problem, double coplanar_tolerance, Prepar
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);  // ascending eigenvalues
   const Eigen::Vector3d lambda = eig.eigenvalues().cwiseMax(0.0);
-  if (!(spread > 0.0) || std::sqrt(lambda(1) / lambda(2)) < 1e-9) return "object points are collinear";
+  if (!(spread > 0.0) || std::sqrt(lambda(1) / lambda(2)) < 1e-6) return "object points are collinear";
   Eigen::Matrix3d axes;
   axes.col(0) = eig.eigenvectors().col(2);
   axes.col(1) = eig.eigenvectors().col(1);
@@ -154,7 +154,7 @@ std::string Prepare(const PnpProblem& problem, double coplanar_tolerance, Prepar
     const Eigen::Matrix2d S = d * d.transpose();
     const double middle = 0.5 * S.trace(), half = std::hypot(0.5 * (S(0, 0) - S(1, 1)), S(0, 1));
     const double l_min = std::max(middle - half, 0.0), l_max = middle + half;  // eigenvalues of S
-    if (!(l_max > 0.0) || std::sqrt(l_min / l_max) < 1e-9) {
+    if (!(l_max > 0.0) || std::sqrt(l_min / l_max) < 1e-6) {
       return "image points are collinear (the camera lies in the plane of the object points)";
     }
   }
