@@ -10,13 +10,15 @@ catkin_package()
 catkin_install_python(PROGRAMS scripts/imav_analyze DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  # The tests write bags with imav_msgs' generated Python classes.
+  # The tests write bags with imav_msgs' generated Python classes. The devel space's Python path is
+  # given explicitly: catkin caches the test environment at the first configure, before that folder
+  # exists, and then leaves it out of PYTHONPATH.
   set(_analysis_test_deps)
   if(TARGET imav_msgs_generate_messages_py)
     set(_analysis_test_deps DEPENDENCIES imav_msgs_generate_messages_py)
   endif()
   catkin_run_tests_target("pytest" analysis "pytest-analysis.xml"
-    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-analysis.xml"
+    COMMAND "env PYTHONPATH=${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION} /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-analysis.xml"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     ${_analysis_test_deps})
 endif()
