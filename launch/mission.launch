@@ -10,7 +10,7 @@
   <arg name="seed" default="1" doc="the simulator's random seed: the same seed repeats the flight bit for bit in lockstep"/>
   <arg name="start_x" default="0.0" doc="take-off position, world metres (the façade is at x = 10)"/>
   <arg name="start_y" default="0.0"/>
-  <arg name="start_yaw" default="0.0" doc="take-off yaw, radians (REP-103), 0 faces the façade"/>
+  <arg name="start_yaw" default="0.0" doc="take-off yaw, degrees (counter-clockwise from +x); 0 faces the façade"/>
   <arg name="pose_source" default="ekf" doc="ekf (the estimate) or ground_truth (benchmarks only: the mission flies on the true pose)"/>
   <arg name="entry" default="window" doc="the preferred entry, window or door (the mission falls back to the other when it is not seen)"/>
   <arg name="result" default="" doc="where the mission writes its result JSON; empty: nowhere"/>
@@ -24,8 +24,7 @@
   <arg name="sun" default="0.45" doc="directional light, fraction of full"/>
   <arg name="exposure" default="1.0" doc="gain on the final image"/>
   <arg name="image_noise" default="2.0" doc="camera sensor noise, grey levels (one sigma)"/>
-  <arg name="imu_noise_scale" default="1.0" doc="multiplies the IMU's noise densities and bias random walks"/>
-  <arg name="camera_cut_time" default="1e9" doc="sim seconds after which the camera stream stops"/>
+  <arg name="camera_cut_time" default="-1" doc="sim seconds after which the camera stream stops; negative: never"/>
   <!-- Time -->
   <arg name="lockstep" default="true" doc="true: the simulator waits for the mission's ack every frame (deterministic); false: free running"/>
   <arg name="real_time_factor" default="1.0" doc="free running only: 1 = real time, 0 = as fast as possible"/>
@@ -56,12 +55,11 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="start_x" value="$(arg start_x)"/>
     <param name="start_y" value="$(arg start_y)"/>
-    <param name="start_yaw" value="$(arg start_yaw)"/>
+    <param name="start_yaw_deg" value="$(arg start_yaw)"/>
     <param name="ambient" value="$(arg ambient)"/>
     <param name="sun" value="$(arg sun)"/>
     <param name="exposure" value="$(arg exposure)"/>
     <param name="image_noise_sigma" value="$(arg image_noise)"/>
-    <param name="imu_noise_scale" value="$(arg imu_noise_scale)"/>
     <param name="camera_cut_time" value="$(arg camera_cut_time)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>

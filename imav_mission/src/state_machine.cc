@@ -10,7 +10,7 @@ namespace {
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 constexpr double kResendPeriod = 1.0;   // s: take-off / land are re-sent until the drone reacts
 constexpr double kLandTimeout = 15.0;   // s: a landing the drone never confirms ends the mission
-constexpr double kOffAxisMargin = 0.5;  // m: before the façade by this much, an off-axis drone turns back
+constexpr double kOffAxisMargin = 0.5;  // m: before the facade by this much, an off-axis drone turns back
 
 std::string Fmt(const char* format, double a, double b = 0.0) {
   char text[160];
@@ -174,7 +174,7 @@ Output StateMachine::StepFindFacade(const Observation& obs) {
   const Behaviour& b = spec_.behaviours[behaviour_index_];
   const bool running = obs.health == FilterHealth::kRunning && obs.have_estimate;
   if (LandmarkSeen(obs) && running) {
-    Decide(obs.t, "façade in view and the estimate running");
+    Decide(obs.t, "facade in view and the estimate running");
     ChooseEntry(obs);
     NextBehaviour(obs.t);
     return {};
@@ -184,7 +184,7 @@ Output StateMachine::StepFindFacade(const Observation& obs) {
     return {};
   }
   if (running) {
-    // The yaw is known: face the façade where it must be, holding position.
+    // The yaw is known: face the facade where it must be, holding position.
     if (!hold_set_) {
       target_ = Target{};
       target_.position = obs.estimate.position;
@@ -230,7 +230,7 @@ void StateMachine::EnterHoldSearch(const Observation& obs) {
   Decide(obs.t, Fmt("no landmark in view for %.1f s before the entry: hold and search", spec_.safety.landmark_lost_s));
   Enter(MissionState::kHoldSearch, obs.t);
   resume_state_ = resume;
-  // Search: back away from the façade, facing it, so a wider part of it comes into view.
+  // Search: back away from the facade, facing it, so a wider part of it comes into view.
   target_ = Target{};
   target_.position = obs.estimate.position + Arena::FacadeNormal() * spec_.safety.search_backoff;
   target_.yaw = 0.0;
@@ -306,7 +306,7 @@ Output StateMachine::StepCross(const Observation& obs) {
   }
   const double off_axis = (p - centre).tail<2>().norm();
   if (p.x() < arena_.FacadeX() - kOffAxisMargin && off_axis > Clearance(entry_)) {
-    Decide(obs.t, Fmt("%.2f m off the entry's axis before the façade: back to the alignment", off_axis));
+    Decide(obs.t, Fmt("%.2f m off the entry's axis before the facade: back to the alignment", off_axis));
     --behaviour_index_;
     Enter(MissionState::kAlign, obs.t);
     return {};
