@@ -1,0 +1,239 @@
+// imav_pnp/Pnp: every configured PnP method on the same detections, one PnpFrame per message.
+//
+// Subscribes: detector/landmarks (imav_msgs/LandmarkDetections), ardrone/front/camera_info.
+// Publishes:  pnp/frame (imav_msgs/PnpFrame, for every detections message, stamped with it) and,
+//             per method M that succeeded, pnp/M/pose (base_link in world) and pnp/M/camera_pose
+//             (front_camera_optical in world), geometry_msgs/PoseWithCovarianceStamped, frame world.
+// Parameters: ~arena_file (required), ~methods (list; default every method),
+//             ~max_reproj_rms_px (default 10).
+// The mount base_link -> front_camera_optical comes from tf (static); until it is there the
+// estimates say so and no pose is published. Covariances: world_pose.h (x, y, z, then a rotation
+// vector about the fixed world axes).
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <imav_msgs/LandmarkDetections.h>
+#include <imav_msgs/PnpFrame.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <Eigen/Geometry>
+#include <boost/make_shared.hpp>
+#include <memory>
+#include <pluginlib/class_list_macros.hpp>
+
+#include "imav_common/arena.h"
+#include "imav_common/names.h"
+#include "imav_pnp/detections_to_problem.h"
+#include "imav_pnp/pnp.h"
+#include "imav_pnp/world_pose.h"
+
+namespace imav::pnp {
+namespace {
+
+geometry_msgs::Pose ToPoseMsg(const Eigen::Matrix3d& R, const Eigen::Vector3d& p) {
+  geometry_msgs::Pose m;
+  const Eigen::Quaterniond q(R);
+  m.position.x = p.x();
+  m.position.y = p.y();
+  m.position.z = p.z();
+  m.orientation.w = q.w();
+  m.orientation.x = q.x();
+  m.orientation.y = q.y();
+  m.orientation.z = q.z();
+  return m;
+}
+
+geometry_msgs::PoseWithCovariance ToPoseWithCovariance(const WorldPose& w) {
+  geometry_msgs::PoseWithCovariance m;
+  m.pose = ToPoseMsg(w.R_world_body, w.p_world_body);
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) m.covariance[6 * i + j] = w.covariance(i, j);
+  }
+  return m;
+}
+
+Eigen::Isometry3d ToIsometry(const geometry_msgs::Transform& t) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized().toRotationMatrix();
+  T.translation() << t.translation.x, t.translation.y, t.translation.z;
+  return T;
+}
+
+}  // namespace
+
+class PnpNodelet : public nodelet::Nodelet {
+  struct MethodOutput {
+    Method method;
+    ros::Publisher pose, camera_pose;
+  };
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    std::string arena_file;
+    if (!pnh.getParam("arena_file", arena_file)) {
+      NODELET_FATAL("~arena_file is not set: it must name the arena YAML (imav_common/config/arena.yaml)");
+      return;
+    }
+    try {
+      arena_ = LoadArena(arena_file);
+    } catch (const ArenaError& e) {
+      NODELET_FATAL("%s", e.what());
+      return;
+    }
+    std::vector<std::string> names;
+    if (!pnh.getParam("methods", names)) {
+      for (Method m : AllMethods()) names.push_back(MethodName(m));
+    }
+    if (names.empty()) {
+      NODELET_FATAL("~methods is empty: name at least one PnP method");
+      return;
+    }
+    std::string list;
+    for (const std::string& name : names) {
+      Method m;
+      if (!ParseMethod(name, &m)) {
+        std::string known;
+        for (Method k : AllMethods()) known += " " + MethodName(k);
+        NODELET_FATAL("~methods: unknown method '%s' (known:%s)", name.c_str(), known.c_str());
+        return;
+      }
+      const std::string prefix = std::string(topics::kPnpPosePrefix) + name;
+      outputs_.push_back({m, nh.advertise<geometry_msgs::PoseWithCovarianceStamped>(prefix + "/pose", 10),
+                          nh.advertise<geometry_msgs::PoseWithCovarianceStamped>(prefix + "/camera_pose", 10)});
+      list += " " + name;
+    }
+    pnh.param("max_reproj_rms_px", options_.max_reproj_rms_px, options_.max_reproj_rms_px);
+    if (!(options_.max_reproj_rms_px > 0.0)) {
+      NODELET_FATAL("~max_reproj_rms_px must be positive, got %g", options_.max_reproj_rms_px);
+      outputs_.clear();
+      return;
+    }
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+    frame_pub_ = nh.advertise<imav_msgs::PnpFrame>(topics::kPnpFrame, 10);
+    camera_info_sub_ = nh.subscribe(topics::kFrontCameraInfo, 1, &PnpNodelet::OnCameraInfo, this);
+    detections_sub_ = nh.subscribe(topics::kLandmarks, 10, &PnpNodelet::OnDetections, this);
+    NODELET_INFO("pnp: arena %s, methods:%s, max_reproj_rms_px %g, corners_raw with the camera_info distortion",
+                 arena_file.c_str(), list.c_str(), options_.max_reproj_rms_px);
+  }
+
+  void OnCameraInfo(const sensor_msgs::CameraInfo::ConstPtr& info) {
+    camera_problem_ = "";
+    const bool plumb_bob = info->distortion_model == "plumb_bob" || (info->distortion_model.empty() && info->D.empty());
+    if (!plumb_bob || info->D.size() > 5) {
+      camera_problem_ = "camera_info: only plumb_bob with at most 5 coefficients is supported, got '" +
+                        info->distortion_model + "' with " + std::to_string(info->D.size());
+    } else if (!(info->K[0] > 0.0) || !(info->K[4] > 0.0)) {
+      camera_problem_ = "camera_info: K has no positive focal lengths (uncalibrated camera)";
+    }
+    if (!camera_problem_.empty()) {
+      NODELET_WARN_THROTTLE(5.0, "%s", camera_problem_.c_str());
+      have_camera_ = false;  // never solve with a camera the latest camera_info contradicts
+      return;
+    }
+    K_ = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(info->K.data());
+    dist_ = {};
+    for (size_t k = 0; k < info->D.size(); ++k) dist_[k] = info->D[k];
+    have_camera_ = true;
+  }
+
+  // The static mount, looked up without blocking until it is there.
+  bool HaveMount() {
+    if (have_mount_) return true;
+    std::string why;
+    if (!tf_buffer_->canTransform(frames::kBase, frames::kFrontCameraOptical, ros::Time(0), &why)) return false;
+    try {
+      body_to_camera_ = ToIsometry(
+          tf_buffer_->lookupTransform(frames::kBase, frames::kFrontCameraOptical, ros::Time(0)).transform);
+      have_mount_ = true;
+    } catch (const tf2::TransformException& e) {
+      NODELET_WARN_THROTTLE(5.0, "pnp: %s", e.what());
+    }
+    return have_mount_;
+  }
+
+  void OnDetections(const imav_msgs::LandmarkDetections::ConstPtr& msg) {
+    auto frame = boost::make_shared<imav_msgs::PnpFrame>();
+    frame->header.stamp = msg->header.stamp;
+    frame->header.frame_id = frames::kWorld;
+    if (!msg->header.frame_id.empty() && msg->header.frame_id != frames::kFrontCameraOptical) {
+      NODELET_WARN_THROTTLE(5.0, "pnp: detections in frame '%s', expected '%s'; using the mount of the latter",
+                            msg->header.frame_id.c_str(), frames::kFrontCameraOptical);
+    }
+    const DetectionPoints points = CollectPoints(*msg, arena_);
+    for (const std::string& s : points.skipped) NODELET_WARN_THROTTLE(5.0, "pnp: skipped %s", s.c_str());
+    std::string common_failure;
+    if (!have_camera_) {
+      common_failure = camera_problem_.empty() ? std::string("no camera_info on ") + topics::kFrontCameraInfo + " yet"
+                                               : camera_problem_;
+    }
+    const bool mount = HaveMount();
+    PnpProblem problem;
+    problem.K = K_;
+    problem.dist = dist_;
+    problem.object_points = points.object_points;
+    problem.image_points = points.image_points;
+    problem.sigma_px = points.sigma_px;
+    for (const MethodOutput& out : outputs_) {
+      imav_msgs::PnpEstimate est;
+      est.method = MethodName(out.method);
+      est.num_points = static_cast<uint32_t>(problem.object_points.size());
+      if (!common_failure.empty()) {
+        est.ok = false;
+        est.status = common_failure;
+        frame->estimates.push_back(est);
+        continue;
+      }
+      const PnpResult r = SolvePnp(out.method, problem, options_);
+      est.ok = r.ok;
+      est.status = r.status;
+      est.reproj_rms_px = r.reproj_rms_px;
+      est.time_us = r.time_us;
+      if (r.ok) est.world_in_camera = ToPoseMsg(r.R, r.t);
+      if (r.ok && !mount) {
+        est.ok = false;
+        est.status = std::string("no tf ") + frames::kBase + " -> " + frames::kFrontCameraOptical +
+                     " yet (world_in_camera is solved)";
+      }
+      if (est.ok) {
+        est.base_in_world = ToPoseWithCovariance(BodyInWorld(r.R, r.t, r.covariance, body_to_camera_));
+        Publish(out.pose, msg->header.stamp, est.base_in_world);
+        Publish(out.camera_pose, msg->header.stamp,
+                ToPoseWithCovariance(BodyInWorld(r.R, r.t, r.covariance, Eigen::Isometry3d::Identity())));
+      } else {
+        NODELET_WARN_THROTTLE(5.0, "pnp: %s: %s", est.method.c_str(), est.status.c_str());
+      }
+      frame->estimates.push_back(est);
+    }
+    frame_pub_.publish(frame);
+  }
+
+  static void Publish(const ros::Publisher& pub, const ros::Time& stamp, const geometry_msgs::PoseWithCovariance& pose) {
+    auto m = boost::make_shared<geometry_msgs::PoseWithCovarianceStamped>();
+    m->header.stamp = stamp;
+    m->header.frame_id = frames::kWorld;
+    m->pose = pose;
+    pub.publish(m);
+  }
+
+  Arena arena_;
+  PnpOptions options_;
+  std::vector<MethodOutput> outputs_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  ros::Publisher frame_pub_;
+  ros::Subscriber camera_info_sub_, detections_sub_;
+  bool have_camera_ = false;
+  std::string camera_problem_;
+  Eigen::Matrix3d K_ = Eigen::Matrix3d::Identity();
+  std::array<double, 5> dist_{};
+  bool have_mount_ = false;
+  Eigen::Isometry3d body_to_camera_ = Eigen::Isometry3d::Identity();
+};
+
+}  // namespace imav::pnp
+
+PLUGINLIB_EXPORT_CLASS(imav::pnp::PnpNodelet, nodelet::Nodelet)
