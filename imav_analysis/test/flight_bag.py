@@ -56,9 +56,9 @@ def write_ground_truth(bag, n_gt):
         bag.write(NAMES.ground_truth, msg, stamp(ns))
 
 
-def estimate(method, ok, position=None, quaternion=None, status="ok"):
+def estimate(method, ok, position=None, quaternion=None, status="ok", num_points=4):
     e = PnpEstimate()
-    e.method, e.ok, e.status = method, ok, status
+    e.method, e.ok, e.status, e.num_points = method, ok, status, num_points
     if ok:
         e.base_in_world.pose = pose(position, quaternion)
     return e

@@ -125,6 +125,10 @@ def test_bound_uses_the_best_methods_detected_frames_and_scales_with_sigma(analy
     b = doc["cramer_rao_bound"]
     seen = sum(1 for k in range(ke.N_FRAMES) if ke.detected(k))
     assert b["method"] == "offset" and b["frames"] == seen and b["frames_skipped"] == ke.N_FRAMES - seen
+    # Every estimate says it used 4 corners: the frames where the detector marked one invalid and
+    # those with no detection differ from the corners the bound takes.
+    three = sum(1 for k in range(ke.N_FRAMES) if ke.detected(k) and k % 4 == 1)
+    assert b["frames_point_count_mismatch"] == three + (ke.N_FRAMES - seen)
     assert b["sigma_px"] == pytest.approx(math.hypot(*ke.CORNER_SHIFT) / math.sqrt(2), abs=TOL)
     assert b["ratio"] == pytest.approx(b["method_rms_m"] / b["bound_rms_m"], abs=TOL)
     assert b["method_rms_m"] == pytest.approx(math.sqrt(sum(e * e for e in ke.OFFSET)), abs=TOL)

@@ -70,7 +70,11 @@ def _bound(results, data, arena, camera, options):
               for t, p, q in zip(ev.matched.stamps_ns, ev.gt_positions, ev.gt_quaternions)]
     stamps, bounds, skipped = crb.flight_bound(camera, frames, sigma)
     results.bound_series = (stamps, bounds)
-    out.update({"frames": len(stamps), "frames_skipped": skipped})
+    # The bound takes the corners the detector marked valid, as the PnP does; where the method
+    # reports another count, the bound describes a different problem: say how often.
+    used = data.pnp_num_points.get(results.best, {})
+    mismatched = sum(1 for t, _, _, pts in frames if t in used and used[t] != len(pts))
+    out.update({"frames": len(stamps), "frames_skipped": skipped, "frames_point_count_mismatch": mismatched})
     if len(stamps) == 0:
         out["note"] = "not computed: no frame with at least three known corners in front of the camera"
         return out

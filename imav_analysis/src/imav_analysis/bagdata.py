@@ -72,6 +72,7 @@ class BagData:
         self.pnp_frames = 0             # PnpFrame messages (images PnP processed)
         self.pnp_failures = {}          # method -> {status: count}
         self.pnp_non_finite = {}        # method -> ok estimates with a non-finite pose
+        self.pnp_num_points = {}        # method -> {stamp ns: corners its ok estimate used}
         self.pnp_source = ""
         self.ekf = None                 # Trajectory or None
         self.ekf_frames = ("", "")
@@ -173,6 +174,7 @@ def _read_messages(bag, data, names, has_pnp_frame, pose_topics):
                 series = pnp.setdefault(est.method, _PoseSeries(est.method))
                 if est.ok:
                     series.add(stamp, est.base_in_world.pose, received)
+                    data.pnp_num_points.setdefault(est.method, {})[stamp] = est.num_points
                 else:
                     failures[est.method][est.status or "failed"] += 1
         elif topic == names.ekf_status:

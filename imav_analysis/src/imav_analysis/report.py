@@ -83,6 +83,9 @@ def markdown(results, checks=()):
                    f"{b['method']} reaches {b['method_rms_m']:.4f} m there, {b['ratio']:.2f} x the bound (medians "
                    f"{b['method_median_m']:.4f} and {b['bound_median_m']:.4f} m; error above 3 x the frame's bound on "
                    f"{100 * b['gross_error_rate']:.1f} % of frames).")
+        if b.get("frames_point_count_mismatch"):
+            out.append(f"  On {b['frames_point_count_mismatch']} frames {b['method']} used another number of corners "
+                       f"than the detector marked valid, which the bound takes.")
     else:
         out.append(f"- Cramér-Rao bound: {b.get('note', 'n/a')}.")
     if results.best:
