@@ -73,7 +73,7 @@ def _bound(results, data, arena, camera, options):
     # The bound takes the corners the detector marked valid, as the PnP does; where the method
     # reports another count, the bound describes a different problem: say how often.
     used = data.pnp_num_points.get(results.best, {})
-    mismatched = sum(1 for t, _, _, pts in frames if t in used and used[t] != len(pts))
+    mismatched = sum(1 for t, _, _, pts in frames if used.get(t) and used[t] != len(pts))  # 0: not filled in
     out.update({"frames": len(stamps), "frames_skipped": skipped, "frames_point_count_mismatch": mismatched})
     if len(stamps) == 0:
         out["note"] = "not computed: no frame with at least three known corners in front of the camera"
