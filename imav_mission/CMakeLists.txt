@@ -29,6 +29,12 @@ target_link_libraries(imav_mission_nodelets imav_mission ${catkin_LIBRARIES})
 add_dependencies(imav_mission_nodelets ${catkin_EXPORTED_TARGETS})
 imav_strict(imav_mission_nodelets)
 
+find_package(benchmark REQUIRED)
+add_executable(imav_mission_benchmark benchmarks/mission_benchmark.cc)
+target_link_libraries(imav_mission_benchmark imav_mission benchmark::benchmark)
+target_compile_definitions(imav_mission_benchmark PRIVATE IMAV_MISSION_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+imav_strict(imav_mission_benchmark)
+
 catkin_install_python(PROGRAMS scripts/campaign DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 

@@ -17,6 +17,7 @@
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json3-dev</depend>
+  <build_depend>libbenchmark-dev</build_depend>
   <exec_depend>python3-yaml</exec_depend>
   <test_depend>rostest</test_depend>
   <export>

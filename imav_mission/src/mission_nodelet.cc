@@ -4,7 +4,8 @@
 // Lockstep (docs/architecture.md): on sim/tick the mission computes the cmd_vel of that control
 // period and returns the tick on sim/ack. When the tick carried an image it first waits until that
 // frame has gone through the pipeline: ekf/status reporting a newer last_frame_stamp (pose_source
-// ekf), or detector/landmarks for it (pose_source ground_truth, no EKF needed). Time is the tick's
+// ekf), or detector/landmarks for it (pose_source ground_truth, no EKF needed); before the pipeline
+// has answered any frame (nodelets still loading) it does not wait. Time is the tick's
 // stamp; nothing reads ros::Time::now() for the algorithm.
 //
 // Parameters (private, read once): arena_file, mission_file (required); result_file (""=none);
@@ -119,13 +120,15 @@ class MissionNodelet : public nodelet::Nodelet {
     if (!lockstep_ || !tick->image_published || FrameThrough()) Answer();
   }
 
-  bool FrameThrough() const { return newest_frame_ > answered_frame_; }
+  // The pending tick's frame has come through the pipeline. Until the pipeline has answered a first
+  // frame (its nodelets may still be loading) there is nothing to wait for.
+  bool FrameThrough() const { return newest_frame_ == kNever || newest_frame_ > answered_frame_; }
 
   void OnEkfStatus(const imav_msgs::FilterStatusConstPtr& status) {
     health_ = HealthFromStatus(*status);
     sigma_ = std::isfinite(status->position_sigma_max) ? status->position_sigma_max : INFINITY;
     if (status->last_frame_stamp.toSec() > newest_frame_) newest_frame_ = status->last_frame_stamp.toSec();
-    if (pending_ && pending_->image_published && FrameThrough()) Answer();
+    if (pending_ && pending_->image_published && newest_frame_ > answered_frame_) Answer();
   }
 
   void OnEkfOdom(const nav_msgs::OdometryConstPtr& odom) {
@@ -155,7 +158,7 @@ class MissionNodelet : public nodelet::Nodelet {
     if (window) window_seen_ = t;
     if (pose_source_ == "ground_truth") {
       if (t > newest_frame_) newest_frame_ = t;
-      if (pending_ && pending_->image_published && FrameThrough()) Answer();
+      if (pending_ && pending_->image_published && newest_frame_ > answered_frame_) Answer();
     }
   }
 
