@@ -13,6 +13,13 @@ target_include_directories(imav_sim PUBLIC include ${EIGEN3_INCLUDE_DIR})
 target_link_libraries(imav_sim PUBLIC imav_common PRIVATE PkgConfig::ODE)
 imav_strict(imav_sim)
 
+# Glue: the simulator nodelet (message conversions, parameters, the sim thread).
+add_library(imav_sim_nodelets src/ros_conversions.cc src/simulator_params.cc src/simulator_nodelet.cc)
+target_include_directories(imav_sim_nodelets PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(imav_sim_nodelets imav_sim imav_sim_render ${catkin_LIBRARIES})
+add_dependencies(imav_sim_nodelets ${catkin_EXPORTED_TARGETS})
+imav_strict(imav_sim_nodelets)
+
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(imav_sim_test
     test/corner_truth_test.cc
@@ -22,4 +29,11 @@ if(CATKIN_ENABLE_TESTING)
     test/sensors_test.cc)
   target_link_libraries(imav_sim_test imav_sim imav_sim_render gtest_main)
   imav_strict(imav_sim_test)
+
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(simulator_interface_rostest test/simulator_interface.test test/simulator_interface_rostest.cc)
+  target_include_directories(simulator_interface_rostest PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(simulator_interface_rostest ${catkin_LIBRARIES})
+  add_dependencies(simulator_interface_rostest ${catkin_EXPORTED_TARGETS} imav_sim_nodelets)
+  imav_strict(simulator_interface_rostest)
 endif()

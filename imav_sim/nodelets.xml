@@ -1,0 +1,5 @@
+<library path="lib/libimav_sim_nodelets">
+  <class name="imav_sim/Simulator" type="imav::sim::SimulatorNodelet" base_class_type="nodelet::Nodelet">
+    <description>The simulated AR.Drone 2.0: ODE physics, on-board controller, IMU, sonar, navdata, OSMesa front camera, ground truth, /clock and lockstep.</description>
+  </class>
+</library>

@@ -1,0 +1,34 @@
+// The simulator's outputs as ROS messages, and cmd_vel in. Each returns a fresh message to
+// publish as a shared pointer and never touch again (zero copy in the nodelet manager).
+#pragma once
+
+#include <geometry_msgs/TransformStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <imav_msgs/Collision.h>
+#include <imav_msgs/LandmarkDetections.h>
+#include <imav_msgs/Navdata.h>
+#include <nav_msgs/Odometry.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/Range.h>
+
+#include "imav_sim/simulator.h"
+
+namespace imav::sim {
+
+uint8_t NavdataState(FlightState state);
+VelocityCommand FromTwist(const geometry_msgs::Twist& twist);
+
+sensor_msgs::ImuPtr ToImuMsg(const ImuSample& s, double orientation_sigma);
+imav_msgs::NavdataPtr ToNavdataMsg(const NavdataSample& s);
+sensor_msgs::RangePtr ToRangeMsg(const SonarSample& s, const SonarParams& params);
+nav_msgs::OdometryPtr ToOdometryMsg(const GroundTruthSample& s);
+geometry_msgs::TransformStamped ToTransformStamped(const GroundTruthSample& s);
+imav_msgs::CollisionPtr ToCollisionMsg(const CollisionEvent& e);
+// Moves the frame's pixels into the message (the frame's buffer is left empty).
+sensor_msgs::ImagePtr ToImageMsg(CameraFrame* frame, const CameraModel& camera);
+imav_msgs::LandmarkDetectionsPtr ToCornersMsg(const CameraFrame& frame, const CameraModel& camera);
+sensor_msgs::CameraInfo ToCameraInfo(const CameraModel& camera);
+
+}  // namespace imav::sim

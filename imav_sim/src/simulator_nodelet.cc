@@ -1,0 +1,277 @@
+// imav_sim/Simulator: the simulated AR.Drone 2.0 with the real driver's topics, owning /clock.
+//
+// The simulation runs in its own thread, one camera period at a time: it applies the commands that
+// arrived, steps the physics through the period, publishes the period's data (clock and IMU,
+// navdata, sonar, ground truth and tf, collisions, then image, camera_info and ground-truth
+// corners), then sim/tick. In lockstep it waits until sim/ack returns that tick's stamp (or a
+// wall-clock timeout); free running it paces itself by real_time_factor (0 = as fast as possible).
+// Commands and acks are received on a callback queue of their own, served by one thread, so they
+// are handled in the order they were published and never wait for the nodelet manager's workers.
+#include <geometry_msgs/Twist.h>
+#include <imav_msgs/SimTick.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <std_msgs/Empty.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <boost/make_shared.hpp>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "imav_common/names.h"
+#include "imav_sim/distractors.h"
+#include "ros_conversions.h"
+#include "simulator_params.h"
+
+namespace imav::sim {
+
+class SimulatorNodelet : public nodelet::Nodelet {
+ public:
+  ~SimulatorNodelet() override {
+    stop_ = true;
+    ack_cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+    if (spinner_) spinner_->stop();
+  }
+
+ private:
+  enum class RequestKind { kCommand, kTakeoff, kLand, kReset };
+  struct Request {
+    RequestKind kind;
+    VelocityCommand command;
+  };
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    std::string log, error;
+    if (!ReadSettings(getPrivateNodeHandle(), &settings_, &log, &error)) {
+      NODELET_FATAL("refusing to start, bad parameters: %s", error.c_str());
+      return;
+    }
+    NODELET_INFO("simulator parameters:\n%s", log.c_str());
+    try {
+      arena_ = LoadArena(settings_.arena_file);
+      camera_ = LoadCameraInfoYaml(settings_.camera_info_file);
+      mount_ = LoadCameraMount(settings_.camera_mount_file);
+    } catch (const std::exception& e) {
+      NODELET_FATAL("refusing to start: %s", e.what());
+      return;
+    }
+    if (settings_.distractors) settings_.config.render.distractors = DefaultDistractors(arena_);
+    bool sim_time = false;
+    if (!ros::param::get("/use_sim_time", sim_time) || !sim_time) {
+      NODELET_WARN("/use_sim_time is not true: the other nodes will not follow this simulator's /clock");
+    }
+
+    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    imu_pub_ = nh.advertise<sensor_msgs::Imu>(topics::kImu, 100);
+    navdata_pub_ = nh.advertise<imav_msgs::Navdata>(topics::kNavdata, 50);
+    sonar_pub_ = nh.advertise<sensor_msgs::Range>(topics::kSonar, 50);
+    image_pub_ = nh.advertise<sensor_msgs::Image>(topics::kFrontImage, 5);
+    info_pub_ = nh.advertise<sensor_msgs::CameraInfo>(topics::kFrontCameraInfo, 5);
+    gt_pub_ = nh.advertise<nav_msgs::Odometry>(topics::kGroundTruth, 50);
+    corners_pub_ = nh.advertise<imav_msgs::LandmarkDetections>(topics::kGroundTruthCorners, 5);
+    collision_pub_ = nh.advertise<imav_msgs::Collision>(topics::kCollision, 20);
+    tick_pub_ = nh.advertise<imav_msgs::SimTick>(topics::kSimTick, 5);
+    tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+    camera_info_ = ToCameraInfo(camera_);
+
+    ros::NodeHandle input(nh);
+    input.setCallbackQueue(&input_queue_);
+    const auto hints = ros::TransportHints().tcpNoDelay();
+    cmd_sub_ = input.subscribe(topics::kCmdVel, 20, &SimulatorNodelet::OnCmdVel, this, hints);
+    takeoff_sub_ = input.subscribe<std_msgs::Empty>(topics::kTakeoff, 5,
+                                                    [this](const std_msgs::EmptyConstPtr&) { Push({RequestKind::kTakeoff, {}}); }, nullptr, hints);
+    land_sub_ = input.subscribe<std_msgs::Empty>(topics::kLand, 5,
+                                                 [this](const std_msgs::EmptyConstPtr&) { Push({RequestKind::kLand, {}}); }, nullptr, hints);
+    reset_sub_ = input.subscribe<std_msgs::Empty>(topics::kReset, 5,
+                                                  [this](const std_msgs::EmptyConstPtr&) { Push({RequestKind::kReset, {}}); }, nullptr, hints);
+    ack_sub_ = input.subscribe(topics::kSimAck, 5, &SimulatorNodelet::OnAck, this, hints);
+    spinner_ = std::make_unique<ros::AsyncSpinner>(1, &input_queue_);
+    spinner_->start();
+    thread_ = std::thread(&SimulatorNodelet::Run, this);
+  }
+
+  // Throttled by wall time, per message text: ROS's throttle runs on sim time and swallows
+  // everything in the first simulated second.
+  bool Throttle(const std::string& key, double period_s) {
+    std::lock_guard<std::mutex> lock(throttle_mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    auto it = last_logged_.find(key);
+    if (it != last_logged_.end() && now - it->second < std::chrono::duration<double>(period_s)) return false;
+    last_logged_[key] = now;
+    return true;
+  }
+
+  void OnCmdVel(const geometry_msgs::TwistConstPtr& msg) {
+    VelocityCommand c;
+    std::string warning;
+    const bool ok = SanitiseCommand(FromTwist(*msg), &c, &warning);
+    if (!warning.empty() && Throttle(warning.substr(0, 20), 1.0)) NODELET_WARN("%s", warning.c_str());
+    if (ok) Push({RequestKind::kCommand, c});
+  }
+
+  void OnAck(const imav_msgs::SimTickConstPtr& msg) {
+    {
+      std::lock_guard<std::mutex> lock(ack_mutex_);
+      if (msg->header.stamp > acked_) acked_ = msg->header.stamp;
+    }
+    ack_cv_.notify_all();
+  }
+
+  void Push(const Request& r) {
+    std::lock_guard<std::mutex> lock(request_mutex_);
+    requests_.push_back(r);
+  }
+
+  // Commands that arrived since the last period, in arrival order.
+  void ApplyRequests(Simulator* sim) {
+    std::vector<Request> todo;
+    {
+      std::lock_guard<std::mutex> lock(request_mutex_);
+      todo.swap(requests_);
+    }
+    for (const Request& r : todo) {
+      if (r.kind == RequestKind::kCommand) {
+        sim->SetCommand(r.command);
+        continue;
+      }
+      const RequestResult res = r.kind == RequestKind::kTakeoff ? sim->Takeoff()
+                                : r.kind == RequestKind::kLand  ? sim->Land()
+                                                                : sim->Reset();
+      if (res.accepted) {
+        NODELET_INFO("t=%.3f: %s", sim->Now(), res.message.c_str());
+      } else if (Throttle(res.message, 1.0)) {
+        NODELET_WARN("t=%.3f: %s", sim->Now(), res.message.c_str());
+      }
+    }
+  }
+
+  void PublishClock(double t) {
+    auto clock = boost::make_shared<rosgraph_msgs::Clock>();
+    clock->clock = ros::Time(t);
+    clock_pub_.publish(clock);
+  }
+
+  void Publish(PeriodOutput* out, const Simulator& sim) {
+    for (const ImuSample& s : out->imu) {
+      PublishClock(s.stamp);
+      imu_pub_.publish(ToImuMsg(s, settings_.config.navdata.attitude_noise_sigma));
+    }
+    for (const NavdataSample& s : out->navdata) navdata_pub_.publish(ToNavdataMsg(s));
+    for (const SonarSample& s : out->sonar) sonar_pub_.publish(ToRangeMsg(s, settings_.config.sonar));
+    for (const GroundTruthSample& s : out->ground_truth) {
+      gt_pub_.publish(ToOdometryMsg(s));
+      tf_->sendTransform(ToTransformStamped(s));
+    }
+    for (const CollisionEvent& e : out->collisions) {
+      NODELET_WARN("t=%.3f: collision %u with %s (%s) at %.2f m/s%s", e.stamp, e.count, e.with.c_str(),
+                   e.solid.c_str(), e.impact_speed, e.crashed ? ": CRASHED" : "");
+      collision_pub_.publish(ToCollisionMsg(e));
+    }
+    for (const std::string& n : out->notices) NODELET_INFO("t=%.3f: %s", out->end, n.c_str());
+    if (out->imu.empty() || out->imu.back().stamp != out->end) PublishClock(out->end);
+    if (out->has_frame) {
+      if (out->frame.rendered) {
+        image_pub_.publish(ToImageMsg(&out->frame, sim.Camera()));
+        auto info = boost::make_shared<sensor_msgs::CameraInfo>(camera_info_);
+        info->header.stamp = ros::Time(out->frame.stamp);
+        info_pub_.publish(info);
+      } else if (sim.HasRenderer() && Throttle("render", 5.0)) {
+        NODELET_ERROR("frame %lu not rendered: %s", static_cast<unsigned long>(out->frame.index),
+                               out->frame.render_error.c_str());
+      }
+      corners_pub_.publish(ToCornersMsg(out->frame, sim.Camera()));
+    }
+    auto tick = boost::make_shared<imav_msgs::SimTick>();
+    tick->header.stamp = ros::Time(out->end);
+    tick->image_published = out->has_frame && out->frame.rendered;
+    tick_pub_.publish(tick);
+  }
+
+  // Lockstep: blocks until sim/ack has returned `stamp`, the wall-clock timeout, or shutdown.
+  void WaitForAck(const ros::Time& stamp) {
+    std::unique_lock<std::mutex> lock(ack_mutex_);
+    const auto timeout = std::chrono::duration<double>(settings_.lockstep_timeout_s);
+    if (!ack_cv_.wait_for(lock, timeout, [&] { return stop_ || acked_ >= stamp; }) && Throttle("ack", 5.0)) {
+      NODELET_WARN("lockstep: no sim/ack for t=%.3f within %.1f s (wall); going on", stamp.toSec(),
+                            settings_.lockstep_timeout_s);
+    }
+  }
+
+  // Lockstep: waits (wall clock, bounded) until someone listens to the ticks, so the first ones are not lost.
+  void WaitForTickSubscriber() {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(settings_.lockstep_timeout_s);
+    while (!stop_ && ros::ok() && tick_pub_.getNumSubscribers() == 0 && std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (tick_pub_.getNumSubscribers() == 0) NODELET_WARN("lockstep: nobody subscribes to sim/tick; each period will time out");
+  }
+
+  void Run() {
+    std::unique_ptr<Renderer> renderer;
+    if (settings_.render) {
+      std::string error;
+      renderer = MakeOsMesaRenderer(arena_, camera_, &error);  // in this thread: the GL context lives here
+      if (!renderer) NODELET_ERROR("no camera images: the renderer failed: %s", error.c_str());
+    }
+    Simulator sim(arena_, camera_, mount_, settings_.config, std::move(renderer));
+    NODELET_INFO("simulating at %.0f Hz physics, %s", settings_.config.physics_rate,
+                 settings_.lockstep ? "lockstep" : "free running");
+    PublishClock(0.0);
+    if (settings_.lockstep) WaitForTickSubscriber();
+    PeriodOutput out;
+    bool cut_logged = false;
+    const auto wall_start = std::chrono::steady_clock::now();
+    while (!stop_ && ros::ok()) {
+      ApplyRequests(&sim);
+      sim.RunPeriod(&out);
+      Publish(&out, sim);
+      if (!out.has_frame && !cut_logged) {
+        NODELET_WARN("t=%.3f: camera cut (camera_cut_time %.3f s): no more images", out.end,
+                     settings_.config.camera_cut_time);
+        cut_logged = true;
+      }
+      if (settings_.lockstep) {
+        WaitForAck(ros::Time(out.end));
+      } else if (settings_.real_time_factor > 0) {
+        std::this_thread::sleep_until(wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                       std::chrono::duration<double>(out.end / settings_.real_time_factor)));
+      }
+    }
+  }
+
+  NodeletSettings settings_;
+  Arena arena_;
+  CameraModel camera_;
+  CameraMount mount_;
+  sensor_msgs::CameraInfo camera_info_;
+
+  ros::Publisher clock_pub_, imu_pub_, navdata_pub_, sonar_pub_, image_pub_, info_pub_, gt_pub_, corners_pub_,
+      collision_pub_, tick_pub_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
+  ros::Subscriber cmd_sub_, takeoff_sub_, land_sub_, reset_sub_, ack_sub_;
+  ros::CallbackQueue input_queue_;
+  std::unique_ptr<ros::AsyncSpinner> spinner_;
+
+  std::mutex request_mutex_;
+  std::vector<Request> requests_;
+  std::mutex ack_mutex_;
+  std::condition_variable ack_cv_;
+  ros::Time acked_;
+  std::mutex throttle_mutex_;
+  std::map<std::string, std::chrono::steady_clock::time_point> last_logged_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace imav::sim
+
+PLUGINLIB_EXPORT_CLASS(imav::sim::SimulatorNodelet, nodelet::Nodelet)

@@ -1,0 +1,137 @@
+#include "simulator_params.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "imav_common/config_paths.h"
+
+namespace imav::sim {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+class Reader {
+ public:
+  Reader(const ros::NodeHandle& pnh, std::ostringstream* log) : pnh_(pnh), log_(log) {}
+  template <typename T>
+  void Get(const std::string& name, T* value) {
+    const bool given = pnh_.getParam(name, *value);
+    *log_ << "  " << name << " = " << *value << (given ? "" : " (default)") << "\n";
+  }
+  void Deg(const std::string& name, double* radians) {
+    double deg = *radians / kDeg;
+    Get(name, &deg);
+    *radians = deg * kDeg;
+  }
+  void Vector3(const std::string& name, Eigen::Vector3d* v, std::ostringstream* error) {
+    std::vector<double> xs;
+    if (!pnh_.getParam(name, xs)) {
+      *log_ << "  " << name << " = [" << v->transpose() << "] (default)\n";
+      return;
+    }
+    if (xs.size() != 3) {
+      *error << name << " must be a list of 3 numbers (has " << xs.size() << "); ";
+      return;
+    }
+    *v = Eigen::Vector3d(xs[0], xs[1], xs[2]);
+    *log_ << "  " << name << " = [" << v->transpose() << "]\n";
+  }
+
+ private:
+  const ros::NodeHandle& pnh_;
+  std::ostringstream* log_;
+};
+
+}  // namespace
+
+bool ReadSettings(const ros::NodeHandle& pnh, NodeletSettings* s, std::string* log, std::string* error) {
+  std::ostringstream l, e;
+  Reader r(pnh, &l);
+  s->arena_file = DefaultArenaPath();
+  s->camera_info_file = DefaultCameraInfoPath();
+  s->camera_mount_file = DefaultCameraMountPath();
+  r.Get("arena_file", &s->arena_file);
+  r.Get("camera_info_file", &s->camera_info_file);
+  r.Get("camera_mount_file", &s->camera_mount_file);
+
+  SimulatorConfig& c = s->config;
+  int seed = static_cast<int>(c.seed);
+  r.Get("seed", &seed);
+  if (seed < 0) e << "seed must be >= 0 (is " << seed << "); ";
+  c.seed = static_cast<uint64_t>(seed);
+  r.Get("start_x", &c.start_position.x());
+  r.Get("start_y", &c.start_position.y());
+  r.Get("start_z", &c.start_position.z());
+  r.Deg("start_yaw_deg", &c.start_yaw);
+
+  r.Get("lockstep", &s->lockstep);
+  r.Get("real_time_factor", &s->real_time_factor);
+  r.Get("lockstep_timeout_s", &s->lockstep_timeout_s);
+  if (!(s->real_time_factor >= 0 && std::isfinite(s->real_time_factor))) e << "real_time_factor must be >= 0; ";
+  if (!(s->lockstep_timeout_s > 0 && std::isfinite(s->lockstep_timeout_s))) e << "lockstep_timeout_s must be > 0; ";
+  double cut = -1.0;
+  r.Get("camera_cut_time", &cut);  // < 0: never
+  c.camera_cut_time = cut < 0 ? std::numeric_limits<double>::infinity() : cut;
+
+  r.Get("physics_rate", &c.physics_rate);
+  r.Get("camera_rate", &c.camera_rate);
+  r.Get("imu_rate", &c.imu.rate);
+  r.Get("navdata_rate", &c.navdata.rate);
+  r.Get("sonar_rate", &c.sonar.rate);
+  r.Get("ground_truth_rate", &c.ground_truth_rate);
+
+  r.Get("imu_gyro_noise_density", &c.imu.gyro_noise_density);
+  r.Get("imu_gyro_bias_random_walk", &c.imu.gyro_bias_random_walk);
+  r.Get("imu_gyro_turn_on_bias_sigma", &c.imu.gyro_turn_on_bias_sigma);
+  r.Get("imu_accel_noise_density", &c.imu.accel_noise_density);
+  r.Get("imu_accel_bias_random_walk", &c.imu.accel_bias_random_walk);
+  r.Get("imu_accel_turn_on_bias_sigma", &c.imu.accel_turn_on_bias_sigma);
+  r.Get("sonar_noise_sigma", &c.sonar.noise_sigma);
+  r.Get("sonar_min_range", &c.sonar.min_range);
+  r.Get("sonar_max_range", &c.sonar.max_range);
+  r.Get("navdata_velocity_noise_sigma", &c.navdata.velocity_noise_sigma);
+  r.Get("navdata_velocity_bias_random_walk", &c.navdata.velocity_bias_random_walk);
+  r.Deg("navdata_attitude_noise_sigma_deg", &c.navdata.attitude_noise_sigma);
+  r.Deg("navdata_yaw_drift_random_walk_deg", &c.navdata.yaw_drift_random_walk);
+  r.Get("navdata_altitude_noise_sigma", &c.navdata.altitude_noise_sigma);
+
+  FirmwareParams& f = c.firmware;
+  r.Deg("max_tilt_deg", &f.max_tilt);
+  r.Get("max_vertical_speed", &f.max_vertical_speed);
+  r.Deg("max_yaw_rate_deg", &f.max_yaw_rate);
+  r.Get("altitude_min", &f.altitude_min);
+  r.Get("altitude_max", &f.altitude_max);
+  r.Get("takeoff_altitude", &f.takeoff_altitude);
+  r.Get("pitch_tau", &f.pitch_tau);
+  r.Get("roll_tau", &f.roll_tau);
+  r.Get("yaw_rate_wn", &f.yaw_rate_wn);
+  r.Get("yaw_rate_zeta", &f.yaw_rate_zeta);
+  r.Get("vz_wn", &f.vz_wn);
+  r.Get("vz_zeta", &f.vz_zeta);
+  r.Get("crash_speed", &f.crash_speed);
+  r.Get("crash_speed_ground", &f.crash_speed_ground);
+  r.Get("mass", &c.airframe.mass);
+
+  RenderSettings& g = c.render;
+  r.Get("render", &s->render);
+  r.Get("ambient", &g.ambient);
+  r.Get("sun", &g.sun);
+  r.Vector3("sun_direction", &g.sun_direction, &e);
+  r.Get("exposure", &g.exposure);
+  r.Get("image_noise_sigma", &g.noise_sigma);
+  r.Get("motion_blur_samples", &g.motion_blur_samples);
+  r.Get("exposure_time", &g.exposure_time);
+  r.Get("distractors", &s->distractors);
+  if (g.motion_blur_samples < 1) e << "motion_blur_samples must be >= 1; ";
+  if (!(g.exposure_time >= 0)) e << "exposure_time must be >= 0; ";
+  if (!(f.yaw_rate_zeta > 0 && f.yaw_rate_zeta <= 1 && f.vz_zeta > 0 && f.vz_zeta <= 1)) {
+    e << "yaw_rate_zeta and vz_zeta must be in (0, 1]; ";
+  }
+
+  e << ValidateConfig(c);
+  *log = l.str();
+  *error = e.str();
+  return error->empty();
+}
+
+}  // namespace imav::sim

@@ -1,0 +1,26 @@
+// The simulator nodelet's parameters (private namespace), read once, logged as resolved and
+// checked; config/simulator.yaml documents every key with its default.
+#pragma once
+
+#include <ros/node_handle.h>
+
+#include <string>
+
+#include "imav_sim/simulator.h"
+
+namespace imav::sim {
+
+struct NodeletSettings {
+  std::string arena_file, camera_info_file, camera_mount_file;
+  SimulatorConfig config;
+  bool lockstep = true;
+  double real_time_factor = 1.0;   // free running: 1 = real time, 0 = as fast as possible
+  double lockstep_timeout_s = 2.0; // wall seconds to wait for sim/ack before going on
+  bool render = true;              // false: no images (corners, tick and all other topics still run)
+  bool distractors = false;
+};
+
+// False with every problem named in `error`. `log` receives one line per resolved value.
+bool ReadSettings(const ros::NodeHandle& pnh, NodeletSettings* settings, std::string* log, std::string* error);
+
+}  // namespace imav::sim
