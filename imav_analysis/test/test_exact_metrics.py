@@ -181,7 +181,7 @@ def test_csv_and_markdown_tables(analysed):
         assert float(r["rms_m"]) == p["rms"]
         assert float(r["max_abs_m"]) == p["max_abs"] and r["max_abs_axis"] == p["max_abs_axis"]
         assert float(r["min_abs_m"]) == p["min_abs"] and r["min_abs_axis"] == p["min_abs_axis"]
-        assert int(r["estimates"]) == doc["sources"][name]["matched"]
+        assert int(r["matched"]) == doc["sources"][name]["matched"]
     assert float(rows["offset"]["rms_y_m"]) == pytest.approx(0.2, abs=TOL)
     with open(d / "out" / "table.md", encoding="utf-8") as f:
         md = f.read()

@@ -12,7 +12,7 @@ PAPER_TABLE = {
     "epnp": ("EPnP", 2.4342, 16.5752, "x", 3e-5, "z"),
 }
 
-COLUMNS = ["source", "estimates", "success_rate", "rms_m", "rms_x_m", "rms_y_m", "rms_z_m", "mean_m", "std_m",
+COLUMNS = ["source", "matched", "success_rate", "rms_m", "rms_x_m", "rms_y_m", "rms_z_m", "mean_m", "std_m",
            "median_m", "max_abs_m", "max_abs_axis", "min_abs_m", "min_abs_axis", "rot_rms_deg", "latency_median_s"]
 
 
@@ -23,7 +23,7 @@ def table_rows(results):
         has = p["n"] > 0
         rows.append({
             "source": name,
-            "estimates": s["matched"],
+            "matched": s["matched"],
             "success_rate": s.get("success_rate"),
             "rms_m": p["rms"] if has else None,
             "rms_x_m": p["rms_axis"]["x"] if has else None,
@@ -59,7 +59,7 @@ def markdown(results, checks=()):
         lat = "n/a" if r["latency_median_s"] is None else f"{1e3 * r['latency_median_s']:.1f}"
         mx = "n/a" if r["max_abs_m"] is None else f"{_num(r['max_abs_m'])} ({r['max_abs_axis']})"
         mn = "n/a" if r["min_abs_m"] is None else f"{_num(r['min_abs_m'])} ({r['min_abs_axis']})"
-        out.append(f"| {r['source']} | {r['estimates']} | {success} | {_num(r['rms_m'])} | {_num(r['rms_x_m'])} | "
+        out.append(f"| {r['source']} | {r['matched']} | {success} | {_num(r['rms_m'])} | {_num(r['rms_x_m'])} | "
                    f"{_num(r['rms_y_m'])} | {_num(r['rms_z_m'])} | {_num(r['mean_m'])} | {_num(r['std_m'])} | "
                    f"{_num(r['median_m'])} | {mx} | {mn} | {_num(r['rot_rms_deg'], 2)} | {lat} |")
     out.append("")
