@@ -3,8 +3,6 @@
 // (LP_NUM_THREADS=0 rasterises in the calling thread: one core).
 #include <benchmark/benchmark.h>
 
-#include <iostream>
-
 #include "imav_common/config_paths.h"
 #include "imav_sim/render/distortion_map.h"
 #include "imav_sim/renderer.h"
@@ -55,10 +53,9 @@ void BM_DistortionRemap(benchmark::State& state) {
   std::vector<uint8_t> pinhole(static_cast<size_t>(map.pinhole().width) * map.pinhole().height * 4);
   for (size_t i = 0; i < pinhole.size(); ++i) pinhole[i] = static_cast<uint8_t>(i * 7);
   std::vector<uint8_t> rgb(static_cast<size_t>(map.width()) * map.height() * 3);
-  imav::sim::SensorNoise noise(state.range(0));
+  const imav::sim::SensorNoise noise(static_cast<double>(state.range(0)));
   for (auto _ : state) {
-    noise.Seed(1);
-    map.Apply(pinhole.data(), state.range(0) > 0 ? &noise : nullptr, rgb.data());
+    map.Apply(pinhole.data(), state.range(0) > 0 ? &noise : nullptr, 1, rgb.data());
     benchmark::DoNotOptimize(rgb.data());
   }
 }

@@ -68,7 +68,7 @@ TEST_F(DistortionMapTest, RemapInterpolatesBilinearlyFromBottomUpRows) {
     }
   }
   std::vector<uint8_t> rgb(static_cast<size_t>(map_.width()) * map_.height() * 3);
-  map_.Apply(rgba.data(), nullptr, rgb.data());
+  map_.Apply(rgba.data(), nullptr, 0, rgb.data());
   int checked = 0;
   for (int v = 0; v < map_.height(); ++v) {
     for (int u = 0; u < map_.width(); ++u) {
@@ -85,16 +85,16 @@ TEST_F(DistortionMapTest, RemapInterpolatesBilinearlyFromBottomUpRows) {
 }
 
 TEST(SensorNoiseTest, SeededGaussianWithTheRequestedSigma) {
-  SensorNoise noise(3.0);
-  noise.Seed(42);
+  const SensorNoise noise(3.0);
+  SensorNoise::Stream stream = noise.Start(42);
   const int n = 300000;
   double sum = 0, sum2 = 0, sum4 = 0;
   std::vector<int32_t> first;
   for (int i = 0; i < n; ++i) {
-    int32_t s[3];
-    noise.NextTriple(s);
-    for (int32_t x : s) {
-      const double g = x / 65536.0;
+    int32_t s[4];
+    stream.NextTriple(s);
+    for (int32_t x : {s[0], s[1], s[2]}) {
+      const double g = std::ldexp(x, -SensorNoise::kFracBits);
       sum += g, sum2 += g * g, sum4 += g * g * g * g;
       if (first.size() < 30) first.push_back(x);
     }
@@ -104,10 +104,10 @@ TEST(SensorNoiseTest, SeededGaussianWithTheRequestedSigma) {
   EXPECT_NEAR(var, 9.0, 5 * 9.0 * std::sqrt(2.0 / count));
   // A Gaussian's kurtosis is 3 (a uniform's 1.8); the 3.7-sigma tail cut lowers it a little.
   EXPECT_NEAR(kurtosis, 3.0, 0.1);
-  noise.Seed(42);
+  SensorNoise::Stream again = noise.Start(42);
   for (size_t i = 0; i < first.size(); i += 3) {
-    int32_t s[3];
-    noise.NextTriple(s);
+    int32_t s[4];
+    again.NextTriple(s);
     EXPECT_EQ(s[0], first[i]);
   }
 }

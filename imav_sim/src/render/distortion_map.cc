@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 namespace imav::sim {
 
@@ -91,25 +95,70 @@ Eigen::Vector2d DistortionMap::Source(int u, int v) const {
   return {iu + t.wx / double(1 << kWeightBits), iv + t.wy / double(1 << kWeightBits)};
 }
 
-void DistortionMap::Apply(const uint8_t* pinhole_rgba, SensorNoise* noise, uint8_t* rgb) const {
-  // Weights in 1/256 twice: a sample is grey level * 2^16, the noise's fixed point.
-  static_assert(2 * kWeightBits == SensorNoise::kFracBits, "sample and noise fixed points differ");
-  const size_t row_below = static_cast<size_t>(pinhole_.width) * 4;  // GL rows are bottom-up
-  const int32_t half = 1 << (2 * kWeightBits - 1);
-  int32_t n[3] = {0, 0, 0};
-  const size_t count = taps_.size();
+namespace {
+
+// One output pixel from its tap: the two texels of its source row pair, blended vertically with
+// 7 fractional bits kept, then horizontally to 15, plus the noise, rounded and clamped.
+#ifdef __SSE2__
+// Both texels of a row in one 8-byte load, the vertical blend in 16-bit lanes, the horizontal one
+// by pmaddwd in 32-bit lanes, saturating packs for the clamp.
+template <bool kNoise>
+void RemapPixels(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t count,
+                 SensorNoise::Stream stream, uint8_t* rgb) {
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i half = _mm_set1_epi32(1 << (SensorNoise::kFracBits - 1));
+  int32_t n[4] = {0, 0, 0, 0};
   for (size_t i = 0; i < count; ++i) {
-    const Tap t = taps_[i];
+    const DistortionMapTap t = taps[i];
     const uint8_t* a = pinhole_rgba + t.offset;
-    const uint8_t* b = a - row_below;
-    const int32_t wx = t.wx, wy = t.wy, ux = 256 - wx, uy = 256 - wy;
-    if (noise) noise->NextTriple(n);
+    const __m128i top = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(a)), zero);
+    const __m128i bottom = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(a + row_below)), zero);
+    __m128i v = _mm_add_epi16(_mm_mullo_epi16(top, _mm_set1_epi16(static_cast<int16_t>(256 - t.wy))),
+                              _mm_mullo_epi16(bottom, _mm_set1_epi16(static_cast<int16_t>(t.wy))));
+    v = _mm_srli_epi16(v, 1);                         // 8.7: fits pmaddwd's signed lanes
+    v = _mm_unpacklo_epi16(v, _mm_srli_si128(v, 8));  // left/right texel side by side per channel
+    const __m128i w = _mm_set1_epi32(static_cast<int32_t>((uint32_t(t.wx) << 16) | uint32_t(256 - t.wx)));
+    __m128i sum = _mm_madd_epi16(v, w);
+    if (kNoise) {
+      stream.NextTriple(n);
+      sum = _mm_add_epi32(sum, _mm_setr_epi32(n[0], n[1], n[2], 0));  // from registers, not memory
+    }
+    sum = _mm_srai_epi32(_mm_add_epi32(sum, half), SensorNoise::kFracBits);
+    const uint32_t pixel = static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(_mm_packs_epi32(sum, zero), zero)));
+    std::memcpy(rgb + 3 * i, &pixel, 3);  // little-endian: r, g, b first
+  }
+}
+#else
+template <bool kNoise>
+void RemapPixels(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t count,
+                 SensorNoise::Stream stream, uint8_t* rgb) {
+  const int32_t half = 1 << (SensorNoise::kFracBits - 1);
+  int32_t n[4] = {0, 0, 0, 0};
+  for (size_t i = 0; i < count; ++i) {
+    const DistortionMapTap t = taps[i];
+    const uint8_t* a = pinhole_rgba + t.offset;
+    const uint8_t* b = a + row_below;
+    if (kNoise) stream.NextTriple(n);
     for (int c = 0; c < 3; ++c) {
-      const int32_t top = a[c] * ux + a[4 + c] * wx;
-      const int32_t bottom = b[c] * ux + b[4 + c] * wx;
-      const int32_t value = (top * uy + bottom * wy + n[c] + half) >> (2 * kWeightBits);
+      const int32_t left = (a[c] * (256 - t.wy) + b[c] * t.wy) >> 1;
+      const int32_t right = (a[4 + c] * (256 - t.wy) + b[4 + c] * t.wy) >> 1;
+      const int32_t value = (left * (256 - t.wx) + right * t.wx + n[c] + half) >> SensorNoise::kFracBits;
       rgb[3 * i + c] = static_cast<uint8_t>(std::clamp(value, 0, 255));
     }
+  }
+}
+#endif
+
+}  // namespace
+
+void DistortionMap::Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise, uint64_t noise_seed,
+                          uint8_t* rgb) const {
+  static_assert(2 * kWeightBits - 1 == SensorNoise::kFracBits, "sample and noise fixed points differ");
+  const ptrdiff_t row_below = -static_cast<ptrdiff_t>(pinhole_.width) * 4;  // GL rows are bottom-up
+  if (noise) {
+    RemapPixels<true>(pinhole_rgba, row_below, taps_.data(), taps_.size(), noise->Start(noise_seed), rgb);
+  } else {
+    RemapPixels<false>(pinhole_rgba, row_below, taps_.data(), taps_.size(), SensorNoise::Stream::Silent(), rgb);
   }
 }
 

@@ -1,10 +1,16 @@
 // The OSMesa (llvmpipe) implementation of Renderer.
 //
-// Per frame: the arena drawn as an ideal pinhole view into a 4x multisampled framebuffer (the
-// samples give subpixel-accurate edges), resolved, read back, and remapped through the lens
+// Per frame: the arena drawn as an ideal pinhole view, read back, and remapped through the lens
 // distortion with the sensor noise added (DistortionMap). With motion blur, the sub-frames are
-// averaged before the remap. Depth is reversed (1 at the near plane, float): the frame bars lie
-// exactly on the façade plane and win over the wall by a polygon offset, not by moving them.
+// averaged before the remap. Depth is reversed (1 at the near plane, float).
+//
+// The door's and window's frames, the edges every pose estimate is measured on, are painted over
+// the wall exactly on the façade plane, blended with their exact pixel coverage (FrameRingMesh):
+// subpixel-accurate edges at a fraction of multisampling's cost, which llvmpipe pays on every
+// pixel. Nothing of the house or the ground can hide a part of the façade seen from in front of it
+// (the bars are culled from behind), so they are painted without a depth test, which also blends
+// the door's foot correctly over the ground; distractors come last, depth-tested, in front or not.
+// Other edges (house against sky, ground against wall) are not anti-aliased.
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/glext.h>
@@ -22,7 +28,6 @@ namespace imav::sim {
 namespace {
 
 constexpr double kNear = 0.02;  // metres: closer than the hull lets the lens get to anything
-constexpr int kSamples = 4;     // multisampling: edges within 1/8 pixel
 constexpr int kMaxBlurSamples = 64;
 
 const char* kVertexShader = R"(#version 330 core
@@ -47,6 +52,50 @@ out vec4 frag;
 void main() { frag = vec4(colour, 1.0); }
 )";
 
+// The frames: every fragment's alpha is the share of its pixel's footprint on the façade (a box of
+// fwidth(plane) around its centre) inside the outer rectangle but not the opening.
+const char* kFrameVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 albedo;
+layout(location = 2) in vec4 outer;
+layout(location = 3) in vec4 opening;
+uniform mat4 world_to_clip;
+uniform vec3 towards_sun;
+uniform float ambient;
+uniform float sun;
+uniform float exposure;
+flat out vec3 colour;
+flat out vec4 outer_rect;
+flat out vec4 opening_rect;
+out vec2 plane;
+void main() {
+  gl_Position = world_to_clip * vec4(position, 1.0);
+  colour = albedo * (ambient + sun * max(-towards_sun.x, 0.0)) * exposure;  // normal -x
+  outer_rect = outer;
+  opening_rect = opening;
+  plane = position.yz;
+}
+)";
+
+const char* kFrameFragmentShader = R"(#version 330 core
+flat in vec3 colour;
+flat in vec4 outer_rect;
+flat in vec4 opening_rect;
+in vec2 plane;
+out vec4 frag;
+float Coverage(vec4 r, vec2 lo, vec2 hi, vec2 size) {
+  vec2 c = clamp((min(hi, r.yw) - max(lo, r.xz)) / size, 0.0, 1.0);
+  return c.x * c.y;
+}
+void main() {
+  vec2 size = max(fwidth(plane), vec2(1e-7));
+  vec2 lo = plane - 0.5 * size, hi = plane + 0.5 * size;
+  float alpha = Coverage(outer_rect, lo, hi, size) - Coverage(opening_rect, lo, hi, size);
+  if (alpha <= 0.0) discard;
+  frag = vec4(colour, alpha);
+}
+)";
+
 void SetError(std::string* error, const std::string& message) {
   if (error) *error = "renderer: " + message;
 }
@@ -62,6 +111,50 @@ bool CompileShader(GLenum type, const char* source, GLuint* shader, std::string*
   glGetShaderInfoLog(*shader, sizeof(log), nullptr, log);
   SetError(error, std::string("shader does not compile: ") + log);
   return false;
+}
+
+// A linked program with the lighting uniforms both passes share.
+struct Program {
+  GLuint id = 0;
+  GLint world_to_clip = -1, towards_sun = -1, ambient = -1, sun = -1, exposure = -1;
+};
+
+bool LinkProgram(const char* vertex, const char* fragment, Program* program, std::string* error) {
+  GLuint vs = 0, fs = 0;
+  const bool compiled = CompileShader(GL_VERTEX_SHADER, vertex, &vs, error) &&
+                        CompileShader(GL_FRAGMENT_SHADER, fragment, &fs, error);
+  if (compiled) {
+    program->id = glCreateProgram();
+    glAttachShader(program->id, vs);
+    glAttachShader(program->id, fs);
+    glLinkProgram(program->id);
+  }
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  if (!compiled) return false;
+  GLint linked = GL_FALSE;
+  glGetProgramiv(program->id, GL_LINK_STATUS, &linked);
+  if (linked != GL_TRUE) return SetError(error, "shader program does not link"), false;
+  program->world_to_clip = glGetUniformLocation(program->id, "world_to_clip");
+  program->towards_sun = glGetUniformLocation(program->id, "towards_sun");
+  program->ambient = glGetUniformLocation(program->id, "ambient");
+  program->sun = glGetUniformLocation(program->id, "sun");
+  program->exposure = glGetUniformLocation(program->id, "exposure");
+  return true;
+}
+
+// Binds `vbo` to `vao` with float attributes of the given sizes, packed in that order.
+void DescribeVertices(GLuint vao, GLuint vbo, std::initializer_list<int> sizes, size_t stride) {
+  glBindVertexArray(vao);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  GLuint index = 0;
+  size_t offset = 0;
+  for (int size : sizes) {
+    glEnableVertexAttribArray(index);
+    glVertexAttribPointer(index++, size, GL_FLOAT, GL_FALSE, static_cast<GLsizei>(stride),
+                          reinterpret_cast<const void*>(offset));
+    offset += size * sizeof(float);
+  }
 }
 
 // Poses must be rigid: finite, with an orthonormal right-handed rotation.
@@ -107,6 +200,19 @@ Eigen::Isometry3d Interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3
   return out;
 }
 
+// How far a frame's ring must reach beyond its edges: two pixel footprints on the façade at its
+// farthest corner, stretched by the obliqueness of the view (footprint = distance / (f cos)).
+double RingMargin(const Landmark& lm, const Eigen::Vector3d& camera_in_world, double focal) {
+  double margin = 0.0;
+  for (const Eigen::Vector3d& corner : lm.outer_corners) {
+    const Eigen::Vector3d to_camera = camera_in_world - corner;
+    const double distance = to_camera.norm();
+    const double cosine = std::max(std::abs(Arena::FacadeNormal().dot(to_camera)) / std::max(distance, 1e-9), 0.05);
+    margin = std::max(margin, 2.0 * distance / (focal * cosine));
+  }
+  return margin;
+}
+
 class OsMesaRenderer final : public Renderer {
  public:
   OsMesaRenderer(const Arena& arena, DistortionMap map) : arena_(arena), map_(std::move(map)) {}
@@ -119,7 +225,7 @@ class OsMesaRenderer final : public Renderer {
 
  private:
   bool MakeCurrent(std::string* error);
-  void UploadMesh(const std::vector<Distractor>& distractors);
+  void UploadScene(const std::vector<Distractor>& distractors);
   void DrawPinhole(const Eigen::Isometry3d& optical_in_world, const RenderSettings& settings);
   bool CheckGl(const char* what, std::string* error);
 
@@ -127,29 +233,30 @@ class OsMesaRenderer final : public Renderer {
   DistortionMap map_;
   OSMesaContext context_ = nullptr;
   std::vector<uint8_t> default_buffer_ = std::vector<uint8_t>(4 * 4 * 4);  // OSMesa needs one; unused
-  GLuint program_ = 0, vao_ = 0, vbo_ = 0;
-  GLuint msaa_fbo_ = 0, msaa_colour_ = 0, msaa_depth_ = 0, resolve_fbo_ = 0, resolve_colour_ = 0;
-  GLint u_world_to_clip_ = -1, u_towards_sun_ = -1, u_ambient_ = -1, u_sun_ = -1, u_exposure_ = -1;
-  GLsizei bar_vertices_ = 0, other_vertices_ = 0;
+  Program scene_program_, frame_program_;
+  GLuint scene_vao_ = 0, scene_vbo_ = 0, frame_vao_ = 0, frame_vbo_ = 0;
+  GLuint fbo_ = 0, colour_ = 0, depth_ = 0;
+  GLsizei static_vertices_ = 0, distractor_vertices_ = 0;
   std::optional<std::vector<Distractor>> uploaded_distractors_;
-  Mesh static_mesh_, bars_mesh_;
-  std::vector<uint8_t> pinhole_;          // one read-back sub-frame
-  std::vector<uint16_t> blur_sum_;        // sum of sub-frames
-  std::vector<uint8_t> blurred_;          // their average
+  Mesh static_mesh_;
+  std::vector<uint8_t> pinhole_;    // one read-back sub-frame
+  std::vector<uint16_t> blur_sum_;  // sum of sub-frames
+  std::vector<uint8_t> blurred_;    // their average
   std::optional<SensorNoise> noise_;
 };
 
 OsMesaRenderer::~OsMesaRenderer() {
   if (!context_) return;
-  if (OSMesaGetCurrentContext() == context_ || MakeCurrent(nullptr)) {
-    glDeleteFramebuffers(1, &msaa_fbo_);
-    glDeleteFramebuffers(1, &resolve_fbo_);
-    glDeleteRenderbuffers(1, &msaa_colour_);
-    glDeleteRenderbuffers(1, &msaa_depth_);
-    glDeleteRenderbuffers(1, &resolve_colour_);
-    glDeleteBuffers(1, &vbo_);
-    glDeleteVertexArrays(1, &vao_);
-    glDeleteProgram(program_);
+  if (MakeCurrent(nullptr)) {
+    glDeleteFramebuffers(1, &fbo_);
+    glDeleteRenderbuffers(1, &colour_);
+    glDeleteRenderbuffers(1, &depth_);
+    glDeleteBuffers(1, &scene_vbo_);
+    glDeleteBuffers(1, &frame_vbo_);
+    glDeleteVertexArrays(1, &scene_vao_);
+    glDeleteVertexArrays(1, &frame_vao_);
+    glDeleteProgram(scene_program_.id);
+    glDeleteProgram(frame_program_.id);
   }
   OSMesaDestroyContext(context_);
 }
@@ -182,73 +289,38 @@ bool OsMesaRenderer::Init(std::string* error) {
   if (!MakeCurrent(error)) return false;
 
   const PinholeView& p = map_.pinhole();
-  GLint max_size = 0, max_samples = 0;
+  GLint max_size = 0;
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
-  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   if (p.width > max_size || p.height > max_size) {
     SetError(error, "the pinhole view " + std::to_string(p.width) + "x" + std::to_string(p.height) +
                         " exceeds the renderbuffer limit " + std::to_string(max_size));
     return false;
   }
-  if (max_samples < kSamples) {
-    SetError(error, "the OpenGL implementation offers " + std::to_string(max_samples) + " samples, 4 are needed");
+  if (!LinkProgram(kVertexShader, kFragmentShader, &scene_program_, error) ||
+      !LinkProgram(kFrameVertexShader, kFrameFragmentShader, &frame_program_, error)) {
     return false;
   }
 
-  GLuint vs = 0, fs = 0;
-  const bool compiled = CompileShader(GL_VERTEX_SHADER, kVertexShader, &vs, error) &&
-                        CompileShader(GL_FRAGMENT_SHADER, kFragmentShader, &fs, error);
-  if (compiled) {
-    program_ = glCreateProgram();
-    glAttachShader(program_, vs);
-    glAttachShader(program_, fs);
-    glLinkProgram(program_);
-  }
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  if (!compiled) return false;
-  GLint linked = GL_FALSE;
-  glGetProgramiv(program_, GL_LINK_STATUS, &linked);
-  if (linked != GL_TRUE) return SetError(error, "shader program does not link"), false;
-  u_world_to_clip_ = glGetUniformLocation(program_, "world_to_clip");
-  u_towards_sun_ = glGetUniformLocation(program_, "towards_sun");
-  u_ambient_ = glGetUniformLocation(program_, "ambient");
-  u_sun_ = glGetUniformLocation(program_, "sun");
-  u_exposure_ = glGetUniformLocation(program_, "exposure");
-
-  glGenVertexArrays(1, &vao_);
-  glBindVertexArray(vao_);
-  glGenBuffers(1, &vbo_);
-  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
-  for (GLuint i = 0; i < 3; ++i) {
-    glEnableVertexAttribArray(i);
-    glVertexAttribPointer(i, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex),
-                          reinterpret_cast<const void*>(i * 3 * sizeof(float)));
-  }
+  glGenVertexArrays(1, &scene_vao_);
+  glGenBuffers(1, &scene_vbo_);
+  DescribeVertices(scene_vao_, scene_vbo_, {3, 3, 3}, sizeof(MeshVertex));
+  glGenVertexArrays(1, &frame_vao_);
+  glGenBuffers(1, &frame_vbo_);
+  DescribeVertices(frame_vao_, frame_vbo_, {3, 3, 4, 4}, sizeof(FrameVertex));
   static_mesh_ = StaticSceneMesh(arena_);
-  bars_mesh_ = FrameBarsMesh(arena_);
 
-  glGenRenderbuffers(1, &msaa_colour_);
-  glBindRenderbuffer(GL_RENDERBUFFER, msaa_colour_);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, kSamples, GL_RGBA8, p.width, p.height);
-  glGenRenderbuffers(1, &msaa_depth_);
-  glBindRenderbuffer(GL_RENDERBUFFER, msaa_depth_);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, kSamples, GL_DEPTH_COMPONENT32F, p.width, p.height);
-  glGenFramebuffers(1, &msaa_fbo_);
-  glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_colour_);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth_);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    return SetError(error, "the multisampled framebuffer is incomplete"), false;
-  }
-  glGenRenderbuffers(1, &resolve_colour_);
-  glBindRenderbuffer(GL_RENDERBUFFER, resolve_colour_);
+  glGenRenderbuffers(1, &colour_);
+  glBindRenderbuffer(GL_RENDERBUFFER, colour_);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, p.width, p.height);
-  glGenFramebuffers(1, &resolve_fbo_);
-  glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_colour_);
+  glGenRenderbuffers(1, &depth_);
+  glBindRenderbuffer(GL_RENDERBUFFER, depth_);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, p.width, p.height);
+  glGenFramebuffers(1, &fbo_);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    return SetError(error, "the resolve framebuffer is incomplete"), false;
+    return SetError(error, "the framebuffer is incomplete"), false;
   }
 
   // Core in 4.5 but not among libOSMesa's exported symbols: look it up.
@@ -261,22 +333,20 @@ bool OsMesaRenderer::Init(std::string* error) {
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
   glFrontFace(GL_CCW);
-  glEnable(GL_MULTISAMPLE);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   pinhole_.resize(static_cast<size_t>(p.width) * p.height * 4);
   return CheckGl("initialisation", error);
 }
 
-void OsMesaRenderer::UploadMesh(const std::vector<Distractor>& distractors) {
-  // Bars first, so the rest can be one draw; the distractors share the walls' material.
-  Mesh all = bars_mesh_;
-  all.insert(all.end(), static_mesh_.begin(), static_mesh_.end());
+void OsMesaRenderer::UploadScene(const std::vector<Distractor>& distractors) {
+  Mesh all = static_mesh_;
   const Mesh boxes = DistractorMesh(distractors);
   all.insert(all.end(), boxes.begin(), boxes.end());
-  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  glBindBuffer(GL_ARRAY_BUFFER, scene_vbo_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(MeshVertex)), all.data(), GL_STATIC_DRAW);
-  bar_vertices_ = static_cast<GLsizei>(bars_mesh_.size());
-  other_vertices_ = static_cast<GLsizei>(all.size() - bars_mesh_.size());
+  static_vertices_ = static_cast<GLsizei>(static_mesh_.size());
+  distractor_vertices_ = static_cast<GLsizei>(boxes.size());
   uploaded_distractors_ = distractors;
 }
 
@@ -285,27 +355,45 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
   const Eigen::Matrix4f world_to_clip =
       (OpticalToClip(p, kNear) * optical_in_world.inverse(Eigen::Isometry).matrix()).cast<float>();
   const Eigen::Vector3f towards_sun = (-s.sun_direction.normalized()).cast<float>();
-  glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo_);
+  auto set_uniforms = [&](const Program& program) {
+    glUseProgram(program.id);
+    glUniformMatrix4fv(program.world_to_clip, 1, GL_FALSE, world_to_clip.data());
+    glUniform3fv(program.towards_sun, 1, towards_sun.data());
+    glUniform1f(program.ambient, static_cast<float>(s.ambient));
+    glUniform1f(program.sun, static_cast<float>(s.sun));
+    glUniform1f(program.exposure, static_cast<float>(s.exposure));
+  };
+
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glViewport(0, 0, p.width, p.height);
   const Eigen::Vector3d sky = (arena_.sky_colour * s.exposure).cwiseMin(1.0);
   glClearColor(static_cast<float>(sky.x()), static_cast<float>(sky.y()), static_cast<float>(sky.z()), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glUseProgram(program_);
-  glUniformMatrix4fv(u_world_to_clip_, 1, GL_FALSE, world_to_clip.data());
-  glUniform3fv(u_towards_sun_, 1, towards_sun.data());
-  glUniform1f(u_ambient_, static_cast<float>(s.ambient));
-  glUniform1f(u_sun_, static_cast<float>(s.sun));
-  glUniform1f(u_exposure_, static_cast<float>(s.exposure));
-  glBindVertexArray(vao_);
-  glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(1.0f, 4.0f);  // towards the camera, as depth is reversed
-  glDrawArrays(GL_TRIANGLES, 0, bar_vertices_);
-  glDisable(GL_POLYGON_OFFSET_FILL);
-  glDrawArrays(GL_TRIANGLES, bar_vertices_, other_vertices_);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
-  glBlitFramebuffer(0, 0, p.width, p.height, 0, 0, p.width, p.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
+  set_uniforms(scene_program_);
+  glBindVertexArray(scene_vao_);
+  glDrawArrays(GL_TRIANGLES, 0, static_vertices_);
+
+  // The frames over the wall: blended by coverage, neither testing nor writing depth.
+  const Eigen::Vector3d camera = optical_in_world.translation();
+  const double focal = std::min(p.fx, p.fy);
+  const auto landmarks = arena_.Landmarks();
+  const std::vector<FrameVertex> ring =
+      FrameRingMesh(arena_, {RingMargin(*landmarks[0], camera, focal), RingMargin(*landmarks[1], camera, focal)});
+  glBindBuffer(GL_ARRAY_BUFFER, frame_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ring.size() * sizeof(FrameVertex)), ring.data(), GL_STREAM_DRAW);
+  set_uniforms(frame_program_);
+  glBindVertexArray(frame_vao_);
+  glEnable(GL_BLEND);
+  glDisable(GL_DEPTH_TEST);
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(ring.size()));
+  glEnable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  if (distractor_vertices_ > 0) {
+    set_uniforms(scene_program_);
+    glBindVertexArray(scene_vao_);
+    glDrawArrays(GL_TRIANGLES, static_vertices_, distractor_vertices_);
+  }
+
   glReadPixels(0, 0, p.width, p.height, GL_RGBA, GL_UNSIGNED_BYTE, pinhole_.data());
 }
 
@@ -319,7 +407,7 @@ bool OsMesaRenderer::Render(const Eigen::Isometry3d& optical_in_world, const Eig
   if (!ValidSettings(settings, error)) return false;
   if (!MakeCurrent(error)) return false;
   if (!uploaded_distractors_ || !SameDistractors(*uploaded_distractors_, settings.distractors)) {
-    UploadMesh(settings.distractors);
+    UploadScene(settings.distractors);
   }
 
   const int n = settings.motion_blur_samples;
@@ -338,14 +426,11 @@ bool OsMesaRenderer::Render(const Eigen::Isometry3d& optical_in_world, const Eig
   }
   if (!CheckGl("rendering", error)) return false;
 
-  SensorNoise* noise = nullptr;
-  if (settings.noise_sigma > 0) {
-    if (!noise_ || noise_->sigma() != settings.noise_sigma) noise_.emplace(settings.noise_sigma);
-    noise_->Seed(noise_seed);
-    noise = &*noise_;
+  if (settings.noise_sigma > 0 && (!noise_ || noise_->sigma() != settings.noise_sigma)) {
+    noise_.emplace(settings.noise_sigma);
   }
   rgb->resize(static_cast<size_t>(map_.width()) * map_.height() * 3);
-  map_.Apply(frame, noise, rgb->data());
+  map_.Apply(frame, settings.noise_sigma > 0 ? &*noise_ : nullptr, noise_seed, rgb->data());
   return true;
 }
 

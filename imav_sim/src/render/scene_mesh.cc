@@ -93,14 +93,35 @@ Mesh StaticSceneMesh(const Arena& arena) {
   return mesh;
 }
 
-Mesh FrameBarsMesh(const Arena& arena) {
-  Mesh mesh;
+std::vector<FrameVertex> FrameRingMesh(const Arena& arena, const std::array<double, 2>& margins) {
+  std::vector<FrameVertex> mesh;
   const double x = arena.FacadeX();
-  const Vector3d normal = Arena::FacadeNormal();
-  for (const Landmark* lm : arena.Landmarks()) {
-    for (const FacadeRect& r : lm->bars) {
+  const auto landmarks = arena.Landmarks();
+  for (size_t k = 0; k < landmarks.size(); ++k) {
+    const Landmark& lm = *landmarks[k];
+    const FacadeRect& o = lm.opening;
+    const FacadeRect outer{lm.outer_corners[kTopRight].y(), lm.outer_corners[kTopLeft].y(),
+                           lm.outer_corners[kBottomLeft].z(), lm.outer_corners[kTopLeft].z()};
+    const double m = std::clamp(margins[k], 0.0, 0.45 * std::min(o.y1 - o.y0, o.z1 - o.z0));
+    const bool has_bottom = outer.z0 < o.z0;
+    // Left and right strips span the whole height; top and bottom strips fill between them.
+    std::vector<FacadeRect> quads = {{o.y1 - m, outer.y1 + m, outer.z0 - m, outer.z1 + m},
+                                     {outer.y0 - m, o.y0 + m, outer.z0 - m, outer.z1 + m},
+                                     {o.y0 + m, o.y1 - m, o.z1 - m, outer.z1 + m}};
+    if (has_bottom) quads.push_back({o.y0 + m, o.y1 - m, outer.z0 - m, o.z0 + m});
+    const std::array<float, 4> outer_f = {float(outer.y0), float(outer.y1), float(outer.z0), float(outer.z1)};
+    const std::array<float, 4> opening_f = {float(o.y0), float(o.y1), float(o.z0), float(o.z1)};
+    for (const FacadeRect& r : quads) {
       // Seen from -x, counter-clockwise runs towards -y along the bottom edge.
-      AddQuad({x, r.y1, r.z0}, {x, r.y0, r.z0}, {x, r.y0, r.z1}, {x, r.y1, r.z1}, normal, lm->colour, &mesh);
+      const std::array<std::array<double, 2>, 4> corners = {{{r.y1, r.z0}, {r.y0, r.z0}, {r.y0, r.z1}, {r.y1, r.z1}}};
+      for (int c : {0, 1, 2, 0, 2, 3}) {
+        FrameVertex v{};
+        v.position[0] = float(x), v.position[1] = float(corners[c][0]), v.position[2] = float(corners[c][1]);
+        for (int i = 0; i < 3; ++i) v.albedo[i] = float(lm.colour[i]);
+        std::copy(outer_f.begin(), outer_f.end(), v.outer);
+        std::copy(opening_f.begin(), opening_f.end(), v.opening);
+        mesh.push_back(v);
+      }
     }
   }
   return mesh;

@@ -26,6 +26,12 @@ struct PinholeView {
 // a [0, 1] clip range (glClipControl GL_ZERO_TO_ONE): depth = near / z, so 1 at `near`, 0 at infinity.
 Eigen::Matrix4d OpticalToClip(const PinholeView& view, double near);
 
+// Where one output pixel samples: the upper-left texel and the weights of its neighbours.
+struct DistortionMapTap {
+  uint32_t offset;  // byte offset of the upper-left source texel in the bottom-up RGBA buffer
+  uint16_t wx, wy;  // weights of the right and lower texels, in 1/256
+};
+
 class DistortionMap {
  public:
   // The map for `camera`: the pinhole view covers the source point of every output pixel with a
@@ -38,18 +44,17 @@ class DistortionMap {
   int height() const { return height_; }
 
   // Bilinear samples of `pinhole_rgba` (pinhole().width x height() RGBA8, rows bottom-up as
-  // glReadPixels returns them) at every output pixel's source point, plus `noise` (may be null),
-  // rounded and clamped, into `rgb` (width() x height() x 3, rows top-down).
-  void Apply(const uint8_t* pinhole_rgba, SensorNoise* noise, uint8_t* rgb) const;
+  // glReadPixels returns them) at every output pixel's source point, plus `noise` (may be null)
+  // from the stream `noise_seed` starts,
+  // rounded and clamped, into `rgb` (width() x height() x 3, rows top-down). Fixed point: the
+  // vertical blend keeps 7 fractional bits, the horizontal one 15, the noise's.
+  void Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise, uint64_t noise_seed, uint8_t* rgb) const;
 
   // Where output pixel (u, v) samples the pinhole view, in pinhole pixels (for tests).
   Eigen::Vector2d Source(int u, int v) const;
 
  private:
-  struct Tap {
-    uint32_t offset;  // byte offset of the upper-left source texel in the bottom-up RGBA buffer
-    uint16_t wx, wy;  // weights of the right and lower texels, in 1/256
-  };
+  using Tap = DistortionMapTap;
   static constexpr int kWeightBits = 8;
 
   int width_ = 0, height_ = 0;

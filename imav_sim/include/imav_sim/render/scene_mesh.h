@@ -2,6 +2,7 @@
 // and the surface's albedo (linear RGB), counter-clockwise seen from the side the normal points to.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "imav_common/arena.h"
@@ -22,9 +23,21 @@ using Mesh = std::vector<MeshVertex>;  // a triangle list
 // the reveals of the openings) the interior colour; faces covered by another solid are left out.
 Mesh StaticSceneMesh(const Arena& arena);
 
-// The door's and window's frame bars, exactly on the façade plane facing -x: the renderer draws
-// them over the wall with a depth offset, so the painted edges sit where the arena says.
-Mesh FrameBarsMesh(const Arena& arena);
+// A painted frame (the door's or the window's) for the anti-aliased pass: its pixels' coverage is
+// computed exactly from two rectangles on the façade plane, coverage(outer) - coverage(opening),
+// so its edges are subpixel-accurate without multisampling. Rectangles are (y0, y1, z0, z1).
+struct FrameVertex {
+  float position[3];
+  float albedo[3];
+  float outer[4];    // the frame's outer extent
+  float opening[4];  // the opening it surrounds (outer minus opening is the union of its bars)
+};
+
+// Every frame as a ring of non-overlapping quads on the façade plane (facing -x) covering its bars
+// grown by margins[i] metres outwards and into the opening (i in Arena::Landmarks() order), so
+// that every pixel the frame touches gets exactly one fragment. Margins are clamped to leave the
+// ring's inner quads inside the opening.
+std::vector<FrameVertex> FrameRingMesh(const Arena& arena, const std::array<double, 2>& margins);
 
 // Closed axis-aligned boxes, one albedo each.
 Mesh DistractorMesh(const std::vector<Distractor>& distractors);

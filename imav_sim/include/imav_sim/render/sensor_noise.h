@@ -13,28 +13,41 @@ namespace imav::sim {
 
 class SensorNoise {
  public:
-  static constexpr int kFracBits = 16;     // samples are grey levels * 2^16
+  static constexpr int kFracBits = 15;     // samples are grey levels * 2^15 (DistortionMap's fixed point)
   static constexpr double kMaxSigma = 64;  // grey levels; keeps every sample inside int32
 
   explicit SensorNoise(double sigma);  // sigma in [0, kMaxSigma] grey levels
   double sigma() const { return sigma_; }
 
-  void Seed(uint64_t seed) { state_ = seed; }
-  // Three independent samples (one pixel's r, g, b), grey levels * 2^kFracBits.
-  void NextTriple(int32_t out[3]) {
-    state_ += 0x9E3779B97F4A7C15ull;
-    uint64_t z = state_;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    out[0] = table_[z & 4095];
-    out[1] = table_[(z >> 12) & 4095];
-    out[2] = table_[(z >> 24) & 4095];
-  }
+  // One seeded stream of samples; a small value type, so a loop keeps its state in registers.
+  class Stream {
+   public:
+    // Three independent samples (one pixel's r, g, b) into out[0..2], grey levels * 2^kFracBits;
+    // out[3] is left alone.
+    void NextTriple(int32_t out[4]) {
+      state_ += 0x9E3779B97F4A7C15ull;
+      uint64_t z = state_;
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      z ^= z >> 31;
+      out[0] = table_[z & 4095];
+      out[1] = table_[(z >> 12) & 4095];
+      out[2] = table_[(z >> 24) & 4095];
+    }
+
+    // A stream with no table, for code paths that never draw from it.
+    static Stream Silent() { return Stream(0, nullptr); }
+
+   private:
+    friend class SensorNoise;
+    Stream(uint64_t seed, const int32_t* table) : state_(seed), table_(table) {}
+    uint64_t state_;
+    const int32_t* table_;
+  };
+  Stream Start(uint64_t seed) const { return Stream(seed, table_.data()); }
 
  private:
   double sigma_;
-  uint64_t state_ = 0;
   std::array<int32_t, 4096> table_{};
 };
 
