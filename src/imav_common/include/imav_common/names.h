@@ -40,6 +40,7 @@ constexpr const char* kPnpFrame = "pnp/frame";                    // imav_msgs/P
 constexpr const char* kPnpPosePrefix = "pnp/";   // + method + "/pose": PoseWithCovarianceStamped
 constexpr const char* kEkfOdom = "ekf/odom";                      // nav_msgs/Odometry
 constexpr const char* kEkfStatus = "ekf/status";                  // imav_msgs/FilterStatus
+constexpr const char* kEkfInnovations = "ekf/innovations";        // imav_msgs/FilterInnovation
 constexpr const char* kMissionState = "mission/state";            // imav_msgs/MissionState
 constexpr const char* kArenaMarkers = "arena/markers";            // visualization_msgs/MarkerArray
 }  // namespace imav::topics
