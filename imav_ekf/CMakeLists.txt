@@ -12,7 +12,7 @@ find_package(benchmark REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES imav_ekf
+  LIBRARIES imav_ekf imav_ekf_ros
   CATKIN_DEPENDS roscpp nodelet geometry_msgs sensor_msgs nav_msgs tf2_ros imav_msgs imav_common
   DEPENDS EIGEN3
 )
@@ -22,6 +22,17 @@ add_library(imav_ekf src/attitude_init.cc src/filter.cc src/measurements.cc src/
   src/state.cc src/updates.cc)
 target_include_directories(imav_ekf PUBLIC include ${EIGEN3_INCLUDE_DIR})
 imav_strict(imav_ekf)
+
+# Glue: message conversions and parameters, then the nodelet.
+add_library(imav_ekf_ros src/conversions.cc src/params_ros.cc)
+target_include_directories(imav_ekf_ros PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(imav_ekf_ros PUBLIC imav_ekf ${catkin_LIBRARIES})
+add_dependencies(imav_ekf_ros ${catkin_EXPORTED_TARGETS})
+imav_strict(imav_ekf_ros)
+
+add_library(imav_ekf_nodelets src/ekf_nodelet.cc)
+target_link_libraries(imav_ekf_nodelets imav_ekf_ros)
+imav_strict(imav_ekf_nodelets)
 
 # Benchmark: prediction, pose update, delayed pose with re-propagation.
 add_executable(imav_ekf_benchmark benchmarks/filter_benchmark.cc)
@@ -33,4 +44,13 @@ if(CATKIN_ENABLE_TESTING)
     test/consistency_test.cc test/synthetic.cc)
   target_link_libraries(imav_ekf_test imav_ekf gtest_main)
   imav_strict(imav_ekf_test)
+
+  catkin_add_gtest(imav_ekf_ros_test test/conversions_test.cc)
+  target_link_libraries(imav_ekf_ros_test imav_ekf_ros gtest_main)
+  imav_strict(imav_ekf_ros_test)
+
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(ekf_nodelet_rostest test/ekf_nodelet.test test/ekf_nodelet_rostest.cc)
+  target_link_libraries(ekf_nodelet_rostest imav_ekf_ros)
+  imav_strict(ekf_nodelet_rostest)
 endif()

@@ -22,8 +22,8 @@ struct InitParams {
   double tilt_sigma = 0.02;            // rad, roll/pitch from the accelerometer (~ accel bias / g)
   double velocity_sigma_at_rest = 0.05;  // m/s
   double velocity_sigma_moving = 1.0;    // m/s, when (re)initialised in flight
-  double gyro_bias_sigma = 0.01;       // rad/s
-  double accel_bias_sigma = 0.1;       // m/s^2
+  double gyro_bias_sigma = 0.01;       // rad/s (the simulator draws turn-on biases of sigma 0.0087)
+  double accel_bias_sigma = 0.2;       // m/s^2 (the simulator: 0.196)
 };
 
 // A threshold <= 0 selects the 99 % chi-square quantile of the update's degrees of freedom.

@@ -1,0 +1,196 @@
+// imav_ekf/Ekf: the filter on the stack's topics.
+//
+// In:  ardrone/imu (sensor_msgs/Imu, base_link), pnp/frame (imav_msgs/PnpFrame: the estimate whose
+//      method is ~pnp_method), ardrone/sonar_height (sensor_msgs/Range), ardrone/navdata.
+// Out: ekf/odom (nav_msgs/Odometry, world -> base_link, twist in base_link) and tf odom ->
+//      base_link after every IMU sample while RUNNING (nothing while UNINITIALISED or LOST);
+//      tf world -> odom, static identity: the filter estimates the pose in world directly (PnP is
+//      absolute), so odom is world (REP-105's tree, with no separate continuous odometry);
+//      ekf/status (imav_msgs/FilterStatus) after EVERY pnp/frame with last_frame_stamp = its stamp
+//      (the lockstep contract) and on every state change; ekf/innovations per update.
+// Parameters: ~pnp_method, ~publish_tf and the filter's (params_ros.h), read once and logged.
+#include <mutex>
+
+#include <imav_msgs/FilterInnovation.h>
+#include <imav_msgs/FilterStatus.h>
+#include <imav_msgs/Navdata.h>
+#include <imav_msgs/PnpFrame.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/Range.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include "imav_common/names.h"
+#include "imav_common/tf_conversions.h"
+#include "imav_ekf/filter.h"
+#include "imav_ekf/ros/conversions.h"
+#include "imav_ekf/ros/params_ros.h"
+
+namespace imav::ekf {
+
+class EkfNodelet : public nodelet::Nodelet {
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    pnh.param<std::string>("pnp_method", pnp_method_, "refined");
+    pnh.param("publish_tf", publish_tf_, true);
+    FilterParams params;
+    std::vector<std::string> resolved;
+    const std::string error = ReadFilterParams(pnh, &params, &resolved);
+    NODELET_INFO("pnp_method = %s, publish_tf = %s", pnp_method_.c_str(), publish_tf_ ? "true" : "false");
+    for (const std::string& line : resolved) NODELET_INFO("%s", line.c_str());
+    if (!error.empty() || pnp_method_.empty()) {
+      NODELET_FATAL("refusing to start: %s%s", error.c_str(), pnp_method_.empty() ? "~pnp_method is empty" : "");
+      return;
+    }
+    ekf_ = std::make_unique<Ekf>(params);
+    gyro_density2_ = params.imu.gyro_noise_density * params.imu.gyro_noise_density;
+
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>(topics::kEkfOdom, 50);
+    status_pub_ = nh.advertise<imav_msgs::FilterStatus>(topics::kEkfStatus, 50);
+    innovation_pub_ = nh.advertise<imav_msgs::FilterInnovation>(topics::kEkfInnovations, 100);
+    if (publish_tf_) {
+      geometry_msgs::TransformStamped world_to_odom;
+      world_to_odom.header.frame_id = frames::kWorld;
+      world_to_odom.child_frame_id = frames::kOdom;
+      world_to_odom.transform = ToTransformMsg(Eigen::Isometry3d::Identity());
+      static_tf_.sendTransform(world_to_odom);
+    }
+    // No lazy subscriptions: the estimator runs whether or not anyone listens.
+    imu_sub_ = nh.subscribe(topics::kImu, 400, &EkfNodelet::OnImu, this, ros::TransportHints().tcpNoDelay());
+    frame_sub_ = nh.subscribe(topics::kPnpFrame, 30, &EkfNodelet::OnFrame, this, ros::TransportHints().tcpNoDelay());
+    sonar_sub_ = nh.subscribe(topics::kSonar, 50, &EkfNodelet::OnSonar, this, ros::TransportHints().tcpNoDelay());
+    navdata_sub_ = nh.subscribe(topics::kNavdata, 50, &EkfNodelet::OnNavdata, this, ros::TransportHints().tcpNoDelay());
+  }
+
+  void OnImu(const sensor_msgs::ImuConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!msg->header.frame_id.empty() && msg->header.frame_id != frames::kBase) {
+      NODELET_WARN_THROTTLE(5.0, "refusing %s in frame '%s': the filter needs %s", topics::kImu,
+                            msg->header.frame_id.c_str(), frames::kBase);
+      return;
+    }
+    const ImuSample s = FromImuMsg(*msg);
+    const InputReport r = ekf_->AddImu(s);
+    Log(topics::kImu, r);
+    if (r.result != InputResult::kRefused) {
+      if (last_imu_t_ > 0.0 && s.t > last_imu_t_) imu_dt_ = std::min(0.1, s.t - last_imu_t_);
+      last_imu_t_ = s.t;
+    }
+    if (ekf_->state() == FilterState::kRunning && r.result != InputResult::kRefused) PublishEstimate();
+    AfterInput();
+  }
+
+  void OnFrame(const imav_msgs::PnpFrameConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double stamp = msg->header.stamp.toSec();
+    std::string message;
+    const imav_msgs::PnpEstimate* chosen = nullptr;
+    for (const auto& e : msg->estimates) {
+      if (e.method == pnp_method_) chosen = &e;
+    }
+    if (!chosen) {
+      message = "frame has no estimate of method '" + pnp_method_ + "'";
+      NODELET_WARN_THROTTLE(5.0, "%s: %s", topics::kPnpFrame, message.c_str());
+    } else if (!chosen->ok) {
+      message = "pnp " + pnp_method_ + ": " + chosen->status;
+    } else {
+      const InputReport r = ekf_->AddPose(FromPoseWithCovariance(chosen->base_in_world, stamp));
+      Log(topics::kPnpFrame, r);
+      message = r.message.empty() ? std::string(r.accepted ? "pose fused" : "pose gated out") : r.message;
+    }
+    last_frame_stamp_ = stamp;
+    AfterInput();
+    status_pub_.publish(ToStatus(*ekf_, Now(stamp), last_frame_stamp_, message));
+  }
+
+  void OnSonar(const sensor_msgs::RangeConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (std::isinf(msg->range)) return;  // REP-117: +-inf means no echo in range, not an error
+    const InputReport r = ekf_->AddAltitude({msg->header.stamp.toSec(), msg->range});
+    Log(topics::kSonar, r);
+    AfterInput();
+  }
+
+  void OnNavdata(const imav_msgs::NavdataConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const InputReport r = ekf_->AddVelocity(FromNavdata(*msg));
+    Log(topics::kNavdata, r);
+    AfterInput();
+  }
+
+  // Throttled, per topic: anything a measurement did other than being applied or queued.
+  void Log(const char* topic, const InputReport& r) {
+    switch (r.result) {
+      case InputResult::kApplied:
+      case InputResult::kQueued: return;
+      case InputResult::kInitialised: NODELET_INFO("%s", r.message.c_str()); return;
+      case InputResult::kReset: NODELET_WARN("%s", r.message.c_str()); return;
+      case InputResult::kDropped:
+        NODELET_WARN_THROTTLE(2.0, "%s dropped: %s", topic, r.message.c_str());
+        return;
+      case InputResult::kRefused:
+        NODELET_WARN_THROTTLE(2.0, "%s refused: %s", topic, r.message.c_str());
+        return;
+    }
+  }
+
+  void PublishEstimate() {
+    const Estimate e = ekf_->estimate();
+    auto odom = boost::make_shared<nav_msgs::Odometry>(ToOdometry(e, gyro_density2_ / imu_dt_));
+    if (publish_tf_) {
+      geometry_msgs::TransformStamped odom_to_base;
+      odom_to_base.header.stamp = odom->header.stamp;
+      odom_to_base.header.frame_id = frames::kOdom;
+      odom_to_base.child_frame_id = frames::kBase;
+      odom_to_base.transform.translation.x = odom->pose.pose.position.x;
+      odom_to_base.transform.translation.y = odom->pose.pose.position.y;
+      odom_to_base.transform.translation.z = odom->pose.pose.position.z;
+      odom_to_base.transform.rotation = odom->pose.pose.orientation;
+      tf_.sendTransform(odom_to_base);
+    }
+    odom_pub_.publish(odom);
+  }
+
+  // State changes go to ekf/status (and the log) at once; new updates to ekf/innovations.
+  void AfterInput() {
+    const FilterCounters c = ekf_->counters();
+    for (int i = 0; i < kNumInputs; ++i) {
+      const uint32_t n = c.updates.accepted[i] + c.updates.rejected[i];
+      if (n != published_updates_[i] && c.updates.last[i].used) {
+        innovation_pub_.publish(ToInnovation(static_cast<Input>(i), c.updates.last[i], c.updates.last_stamp[i]));
+      }
+      published_updates_[i] = n;
+    }
+    if (ekf_->state() != last_state_) {
+      last_state_ = ekf_->state();
+      if (last_state_ == FilterState::kLost) NODELET_WARN("%s", ekf_->state_reason().c_str());
+      status_pub_.publish(ToStatus(*ekf_, Now(last_imu_t_), last_frame_stamp_, ekf_->state_reason()));
+    }
+  }
+
+  double Now(double fallback) const { return last_imu_t_ > 0.0 ? last_imu_t_ : fallback; }
+
+  std::mutex mutex_;
+  std::unique_ptr<Ekf> ekf_;
+  std::string pnp_method_;
+  bool publish_tf_ = true;
+  double gyro_density2_ = 0.0;
+  double imu_dt_ = 0.005;
+  double last_imu_t_ = 0.0;
+  double last_frame_stamp_ = 0.0;
+  FilterState last_state_ = FilterState::kUninitialised;
+  std::array<uint32_t, kNumInputs> published_updates_{};
+  ros::Publisher odom_pub_, status_pub_, innovation_pub_;
+  ros::Subscriber imu_sub_, frame_sub_, sonar_sub_, navdata_sub_;
+  tf2_ros::TransformBroadcaster tf_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
+};
+
+}  // namespace imav::ekf
+
+PLUGINLIB_EXPORT_CLASS(imav::ekf::EkfNodelet, nodelet::Nodelet)
