@@ -44,3 +44,45 @@ install(TARGETS imav_detector imav_detector_nodelets
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS detect_landmarks RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# Speed: one core, rendered 640x360 frames (the renderer is imav_sim's).
+if(TARGET imav_sim_render)
+  add_executable(imav_detector_benchmark benchmarks/detector_benchmark.cc test/rendered_scenes.cc)
+  target_include_directories(imav_detector_benchmark PRIVATE test)
+  target_link_libraries(imav_detector_benchmark imav_detector imav_sim_render benchmark::benchmark)
+  imav_strict(imav_detector_benchmark)
+endif()
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  # imav_sim's OSMesa renderer draws the test scenes (test_depend only).
+  find_package(imav_sim REQUIRED)
+  if(NOT TARGET imav_sim_render)
+    message(FATAL_ERROR "imav_detector's tests need imav_sim's imav_sim_render target: build imav_sim in this workspace")
+  endif()
+
+  catkin_add_gtest(imav_detector_test test/options_and_quad_test.cc test/image_conversion_test.cc
+    test/detector_input_test.cc)
+  target_link_libraries(imav_detector_test imav_detector nlohmann_json::nlohmann_json gtest_main)
+  imav_strict(imav_detector_test)
+
+  catkin_add_gtest(imav_detector_render_test test/rendered_detection_test.cc test/rendered_scenes.cc)
+  target_include_directories(imav_detector_render_test PRIVATE test)
+  target_link_libraries(imav_detector_render_test imav_detector imav_sim_render gtest_main)
+  imav_strict(imav_detector_render_test)
+
+  catkin_add_gtest(imav_detector_cli_test test/detect_landmarks_cli_test.cc test/rendered_scenes.cc)
+  target_include_directories(imav_detector_cli_test PRIVATE test)
+  target_compile_definitions(imav_detector_cli_test PRIVATE DETECT_LANDMARKS_BIN="$<TARGET_FILE:detect_landmarks>")
+  target_link_libraries(imav_detector_cli_test imav_detector imav_sim_render nlohmann_json::nlohmann_json
+    ${OpenCV_LIBS} gtest_main)
+  add_dependencies(imav_detector_cli_test detect_landmarks)
+  imav_strict(imav_detector_cli_test)
+
+  add_rostest_gtest(detector_nodelet_rostest test/detector_nodelet.test test/detector_nodelet_rostest.cc
+    test/rendered_scenes.cc)
+  target_include_directories(detector_nodelet_rostest PRIVATE test ${catkin_INCLUDE_DIRS})
+  target_link_libraries(detector_nodelet_rostest imav_detector imav_sim_render ${catkin_LIBRARIES})
+  add_dependencies(detector_nodelet_rostest imav_detector_nodelets ${catkin_EXPORTED_TARGETS})
+  imav_strict(detector_nodelet_rostest)
+endif()

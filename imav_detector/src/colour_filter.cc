@@ -51,6 +51,7 @@ void FindColourCandidates(const cv::Mat& mask, const cv::Mat& opponent, const De
     if (out->size() >= max_candidates) break;
     const auto& contour = ws->contours[i];
     ColourCandidate c;
+    c.contour = i;
     c.box = cv::boundingRect(contour);
     if (c.box.x < margin || c.box.y < margin || c.box.x + c.box.width > mask.cols - margin ||
         c.box.y + c.box.height > mask.rows - margin) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 namespace imav::detector {
 namespace {
@@ -145,12 +146,32 @@ bool EdgeOnProfile(const cv::Mat& rgb, Colour colour, const Eigen::Vector2d& p, 
 
 }  // namespace
 
-bool RefineCorners(const cv::Mat& rgb, Colour colour, const CameraModel& camera, const Quad& coarse,
+bool UndistortedQuad(const std::vector<cv::Point>& coarse_outline, int scale, const CameraModel& camera,
+                     double epsilon_ratio, RefineWorkspace* ws, Quad* ideal) {
+  ws->outline.clear();
+  for (const cv::Point& p : coarse_outline) {
+    Eigen::Vector2d u;
+    const Eigen::Vector2d full((p.x + 0.5) * scale - 0.5, (p.y + 0.5) * scale - 0.5);  // centre of the bin
+    if (!camera.UndistortPixel(full, &u)) return false;
+    ws->outline.emplace_back(static_cast<float>(u.x()), static_cast<float>(u.y()));
+  }
+  cv::convexHull(ws->outline, ws->hull);
+  if (ws->hull.size() < 4) return false;
+  const double perimeter = cv::arcLength(ws->hull, true);
+  for (const double f : {1.0, 0.6, 1.5, 0.35, 2.2}) {
+    cv::approxPolyDP(ws->hull, ws->poly, f * epsilon_ratio * perimeter, true);
+    if (ws->poly.size() != 4) continue;
+    for (int k = 0; k < 4; ++k) (*ideal)[k] = cv::Point2d(ws->poly[k].x, ws->poly[k].y);
+    *ideal = OrderQuad(*ideal);
+    return true;
+  }
+  return false;
+}
+
+bool RefineCorners(const cv::Mat& rgb, Colour colour, const CameraModel& camera, const Quad& coarse_ideal,
                    double max_shift_px, double min_contrast, const DetectorOptions& options, RefineWorkspace* ws, RefinedCorners* out) {
   std::array<Eigen::Vector2d, 4> ideal;
-  for (int k = 0; k < 4; ++k) {
-    if (!camera.UndistortPixel(Eigen::Vector2d(coarse[k].x, coarse[k].y), &ideal[k])) return false;
-  }
+  for (int k = 0; k < 4; ++k) ideal[k] = Eigen::Vector2d(coarse_ideal[k].x, coarse_ideal[k].y);
   // The first pass searches as far as the coarse grid can be off; the second, around the first's lines.
   const int radii[2] = {2 * options.coarse_scale + 3, 3};
   std::array<Line, 4> lines;
@@ -163,18 +184,23 @@ bool RefineCorners(const cv::Mat& rgb, Colour colour, const CameraModel& camera,
       if (!(length > 4.0)) return false;
       const Eigen::Vector2d dir = (b - a) / length;
       const Eigen::Vector2d outward(dir.y(), -dir.x());  // clockwise on the screen: inside is to the right
-      const double end_margin = std::max(1.0, 0.02 * length);
+      // The first pass reaches past the coarse corners (they can be off by a few pixels, and the
+      // door's bottom side has edges only at its ends); the second stays clear of the corners.
+      const double end_margin = pass == 0 ? -static_cast<double>(radii[0]) : std::max(1.0, 0.02 * length);
       // Every half pixel: the door's bottom side has edges only under its two narrow bars.
       const int n = std::clamp(static_cast<int>(2.0 * (length - 2.0 * end_margin)), 8, options.max_samples_per_side);
       ws->points.clear();
       for (int j = 0; j < n; ++j) {
         const Eigen::Vector2d q = a + (end_margin + (length - 2.0 * end_margin) * (j + 0.5) / n) * dir;
         const Eigen::Vector2d p = camera.DistortPixel(q);
-        const Eigen::Vector2d out_raw = (camera.DistortPixel(q + outward) - p).normalized();
+        const Eigen::Vector2d step = camera.DistortPixel(q + outward) - p;  // the lens's local scale
+        const double stretch = step.norm();
+        if (!(stretch > 0.0)) continue;
         double t = 0.0;
-        if (!EdgeOnProfile(rgb, colour, p, out_raw, radii[pass], min_contrast, &t)) continue;
-        Eigen::Vector2d e;
-        if (camera.UndistortPixel(p + t * out_raw, &e)) ws->points.push_back(e);
+        if (!EdgeOnProfile(rgb, colour, p, step / stretch, radii[pass], min_contrast, &t)) continue;
+        // Back to undistorted pixels through the lens's local linearisation: its second-order
+        // error is negligible over the few pixels searched.
+        ws->points.push_back(q + (t / stretch) * outward);
       }
       if (!FitLine(ws->points, options.max_line_residual_px, options.edge_point_sigma_px, &ws->inlier, &lines[k])) return false;
       if (lines[k].t_max - lines[k].t_min < options.min_side_support * length) return false;
@@ -195,7 +221,7 @@ bool RefineCorners(const cv::Mat& rgb, Colour colour, const CameraModel& camera,
     out->raw[k] = camera.DistortPixel(ideal[k]);
     refined[k] = cv::Point2d(ideal[k].x(), ideal[k].y());
     if (!out->raw[k].allFinite() || !camera.InImage(out->raw[k], options.border_margin_px)) return false;
-    if ((out->raw[k] - Eigen::Vector2d(coarse[k].x, coarse[k].y)).norm() > max_shift_px) return false;
+    if ((ideal[k] - Eigen::Vector2d(coarse_ideal[k].x, coarse_ideal[k].y)).norm() > max_shift_px) return false;
     // Uncertainty in raw pixels: the undistorted one through the local Jacobian of the distortion.
     const double sigma_ideal = CornerSigma(lines[(k + 3) % 4], lines[k], ideal[k]);
     const Eigen::Vector2d du = camera.DistortPixel(ideal[k] + Eigen::Vector2d(1e-3, 0.0)) - out->raw[k];

@@ -9,9 +9,6 @@ namespace {
 
 constexpr size_t kMaxCandidates = 4;  // per colour: the arena has one frame of each
 
-// Coarse pixel (centre of a bin) to full-resolution pixel.
-cv::Point2d ToFull(const cv::Point2d& p, int s) { return {(p.x + 0.5) * s - 0.5, (p.y + 0.5) * s - 0.5}; }
-
 }  // namespace
 
 LandmarkDetector::LandmarkDetector(const DetectorOptions& options, const CameraModel& camera)
@@ -58,13 +55,16 @@ bool LandmarkDetector::DetectColour(const cv::Mat& rgb, Colour colour, FrameDete
     const cv::Rect roi(c.box.x - pad, c.box.y - pad, c.box.width + 2 * pad, c.box.height + 2 * pad);
     const double iou = ShapeAgreement(maps_.opponent[colour], roi, c.quad, options_, &shape_ws_);
     if (iou < options_.min_shape_iou) continue;
-    Quad coarse_full;
-    for (int k = 0; k < 4; ++k) coarse_full[k] = ToFull(c.quad[k], s);
+    Quad coarse_ideal;
+    if (!UndistortedQuad(colour_ws_.contours[c.contour], s, camera_, options_.poly_epsilon_ratio, &refine_ws_,
+                         &coarse_ideal)) {
+      continue;
+    }
     RefinedCorners r;
     // An edge must step by a good part of the band's own level: sensor noise on the floor and in
     // the opening (beside the door's narrow bar ends) must not pass for one.
     const double contrast = std::max(options_.min_edge_contrast, options_.edge_contrast_ratio * c.band_level);
-    if (!RefineCorners(rgb, colour, camera_, coarse_full, 2.0 * s + 3.0, contrast, options_, &refine_ws_, &r)) {
+    if (!RefineCorners(rgb, colour, camera_, coarse_ideal, 3.0 * s + 4.0, contrast, options_, &refine_ws_, &r)) {
       continue;
     }
     // Score: outline agreement, edge support and line fit, each in [0, 1].

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 namespace imav::detector {
 namespace {
@@ -12,48 +13,52 @@ inline float OpponentOfPixel(const uint8_t* p, Colour colour) {
   return (static_cast<float>(colour == kRed ? p[0] : p[2]) - static_cast<float>(p[1])) * kInvSqrt2;
 }
 
-}  // namespace
+// Integer thresholds on a binned pixel (the bin's mean, 0-255 per channel):
+// O = (c - g)/sqrt(2) >= t  <=>  (c - g) * 256 >= round(t * sqrt(2) * 256); ratios likewise.
+struct Thresholds {
+  int min_diff;   // ceil(min_opponent * sqrt(2))
+  int ratio_q8;   // min_opponent_ratio * sqrt(2) * 256
+  int margin_q8;  // min_other_margin_ratio * 256
+};
 
-void ComputeCoarseMaps(const cv::Mat& rgb, const DetectorOptions& options, CoarseMaps* maps) {
-  const int s = options.coarse_scale;
-  const int cw = rgb.cols / s, ch = rgb.rows / s;
-  for (int c = 0; c < 2; ++c) {
-    maps->opponent[c].create(ch, cw, CV_8UC1);
-    maps->mask[c].create(ch, cw, CV_8UC1);
-  }
-  // Sums over an s x s bin, compared in sum units (no division per pixel).
-  const float n = static_cast<float>(s * s);
-  const float min_op = static_cast<float>(options.min_opponent) * n;
-  const float ratio = static_cast<float>(options.min_opponent_ratio);
-  const float margin = static_cast<float>(options.min_other_margin_ratio);
-  const float inv_n = 1.0f / n;
-  for (int y = 0; y < ch; ++y) {
+void ThresholdRows(const cv::Mat& binned, const Thresholds& th, CoarseMaps* maps) {
+  for (int y = 0; y < binned.rows; ++y) {
+    const uint8_t* p = binned.ptr<uint8_t>(y);
     uint8_t* o_red = maps->opponent[kRed].ptr<uint8_t>(y);
     uint8_t* o_blue = maps->opponent[kBlue].ptr<uint8_t>(y);
     uint8_t* m_red = maps->mask[kRed].ptr<uint8_t>(y);
     uint8_t* m_blue = maps->mask[kBlue].ptr<uint8_t>(y);
-    const uint8_t* rows[4];
-    for (int k = 0; k < s; ++k) rows[k] = rgb.ptr<uint8_t>(y * s + k);
-    for (int x = 0; x < cw; ++x) {
-      int r = 0, g = 0, b = 0;
-      for (int k = 0; k < s; ++k) {
-        const uint8_t* p = rows[k] + 3 * s * x;
-        for (int j = 0; j < s; ++j) {
-          r += p[3 * j];
-          g += p[3 * j + 1];
-          b += p[3 * j + 2];
-        }
-      }
-      const float fr = static_cast<float>(r), fg = static_cast<float>(g), fb = static_cast<float>(b);
-      const float mx = std::max(fr, std::max(fg, fb));
-      const float o1 = (fr - fg) * kInvSqrt2;  // eq. 1, summed over the bin
-      const float o2 = (fb - fg) * kInvSqrt2;  // eq. 2
-      o_red[x] = cv::saturate_cast<uint8_t>(o1 * inv_n);
-      o_blue[x] = cv::saturate_cast<uint8_t>(o2 * inv_n);
-      m_red[x] = (o1 >= min_op && o1 >= ratio * mx && fr - fb >= margin * mx) ? 255 : 0;
-      m_blue[x] = (o2 >= min_op && o2 >= ratio * mx && fb - fr >= margin * mx) ? 255 : 0;
+    for (int x = 0; x < binned.cols; ++x, p += 3) {
+      const int r = p[0], g = p[1], b = p[2];
+      const int mx = std::max(r, std::max(g, b));
+      const int d1 = r - g, d2 = b - g;  // sqrt(2) O1 and sqrt(2) O2 (eq. 1-2)
+      o_red[x] = static_cast<uint8_t>(std::clamp((d1 * 181) >> 8, 0, 255));  // 181/256 ~ 1/sqrt(2)
+      o_blue[x] = static_cast<uint8_t>(std::clamp((d2 * 181) >> 8, 0, 255));
+      m_red[x] = (d1 >= th.min_diff && d1 * 256 >= th.ratio_q8 * mx && (r - b) * 256 >= th.margin_q8 * mx) ? 255 : 0;
+      m_blue[x] = (d2 >= th.min_diff && d2 * 256 >= th.ratio_q8 * mx && (b - r) * 256 >= th.margin_q8 * mx) ? 255 : 0;
     }
   }
+}
+
+}  // namespace
+
+void ComputeCoarseMaps(const cv::Mat& rgb, const DetectorOptions& options, CoarseMaps* maps) {
+  const int s = options.coarse_scale;
+  const cv::Size coarse(rgb.cols / s, rgb.rows / s);
+  for (int c = 0; c < 2; ++c) {
+    maps->opponent[c].create(coarse, CV_8UC1);
+    maps->mask[c].create(coarse, CV_8UC1);
+  }
+  if (s > 1) {
+    // Box binning (OpenCV's vectorised area resize), exact for integer factors.
+    cv::resize(rgb(cv::Rect(0, 0, coarse.width * s, coarse.height * s)), maps->binned, coarse, 0.0, 0.0,
+               cv::INTER_AREA);
+  }
+  constexpr double kSqrt2 = 1.41421356237;
+  const Thresholds th{static_cast<int>(std::ceil(options.min_opponent * kSqrt2)),
+                      static_cast<int>(std::lround(options.min_opponent_ratio * kSqrt2 * 256.0)),
+                      static_cast<int>(std::lround(options.min_other_margin_ratio * 256.0))};
+  ThresholdRows(s > 1 ? maps->binned : rgb, th, maps);
 }
 
 double OpponentAt(const cv::Mat& rgb, Colour colour, double u, double v) {

@@ -24,7 +24,7 @@ Eigen::Isometry3d SceneRenderer::OpticalInWorld(const ViewPose& pose) const {
   return body * mount_.BaseToOptical();
 }
 
-std::vector<TruthFrame> SceneRenderer::Truth(const ViewPose& pose) const {
+std::vector<TruthFrame> SceneRenderer::Truth(const ViewPose& pose, double margin) const {
   const Eigen::Isometry3d world_to_optical = OpticalInWorld(pose).inverse();
   std::vector<TruthFrame> out;
   for (const Landmark* lm : arena_.Landmarks()) {
@@ -33,16 +33,18 @@ std::vector<TruthFrame> SceneRenderer::Truth(const ViewPose& pose) const {
     bool projected = true;
     for (int k = 0; k < 4; ++k) projected &= camera_.Project(world_to_optical * lm->outer_corners[k], &t.corners[k]);
     // The outline, sampled densely: with distortion its sides are curves, not the corners' chords.
-    int inside = 0, total = 0;
+    int inside = 0, clear = 0, total = 0;
     for (int k = 0; k < 4; ++k) {
       for (int j = 0; j < 50; ++j) {
         const Eigen::Vector3d p = lm->outer_corners[k] + (lm->outer_corners[(k + 1) % 4] - lm->outer_corners[k]) * (j / 50.0);
         Eigen::Vector2d px;
         ++total;
-        if (camera_.Project(world_to_optical * p, &px) && camera_.InImage(px, 1.0)) ++inside;
+        if (!camera_.Project(world_to_optical * p, &px)) continue;
+        inside += camera_.InImage(px);
+        clear += camera_.InImage(px, margin);
       }
     }
-    t.fully_in_view = projected && inside == total;
+    t.fully_in_view = projected && clear == total;
     t.partly_in_view = inside > 0 && inside < total;
     t.height_px = std::min((t.corners[3] - t.corners[0]).norm(), (t.corners[2] - t.corners[1]).norm());
     out.push_back(t);

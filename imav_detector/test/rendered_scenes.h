@@ -23,8 +23,9 @@ struct ViewPose {
 struct TruthFrame {
   std::string id;
   std::array<Eigen::Vector2d, 4> corners;  // raw pixels, TL TR BR BL
-  bool fully_in_view = false;              // every point of the outer outline inside the image
-  bool partly_in_view = false;             // some but not all of it
+  bool fully_in_view = false;              // every point of the outer outline inside the image,
+                                           // `margin` pixels clear of its border
+  bool partly_in_view = false;             // some but not all of it inside the image
   double height_px = 0.0;                  // the shorter of the two vertical sides
 };
 
@@ -37,7 +38,7 @@ class SceneRenderer {
   const Arena& arena() const { return arena_; }
   const CameraModel& camera() const { return camera_; }
   Eigen::Isometry3d OpticalInWorld(const ViewPose& pose) const;
-  std::vector<TruthFrame> Truth(const ViewPose& pose) const;
+  std::vector<TruthFrame> Truth(const ViewPose& pose, double margin) const;
   // rgb8, rows top-down; throws std::runtime_error when rendering fails.
   std::vector<uint8_t> Render(const ViewPose& pose, const sim::RenderSettings& settings, uint64_t seed);
 

@@ -13,6 +13,7 @@ namespace imav::detector {
 struct ColourCandidate {
   Quad quad;           // outer quadrilateral of the blob, coarse pixels, TL TR BR BL
   cv::Rect box;        // the blob's bounding box, coarse pixels
+  size_t contour;      // its outline: index into ColourWorkspace::contours (until the next call)
   double band_fill;    // coloured pixels / quadrilateral area
   double centre_fill;  // coloured fraction of the quadrilateral's central half
   double band_level;   // mean opponent value of the band (grey levels): the frame's contrast

@@ -25,13 +25,20 @@ struct RefinedCorners {
 struct RefineWorkspace {
   std::vector<Eigen::Vector2d> points;  // edge points of one side, undistorted
   std::vector<char> inlier;
+  std::vector<cv::Point2f> outline, hull, poly;
 };
 
-// Refines `coarse` (raw full-resolution pixels, TL TR BR BL) on `rgb` (rgb8, full resolution);
-// an edge is a step of at least `min_contrast` in the colour's opponent channel.
+// The quadrilateral of a coarse colour outline (pixels binned by `scale`) in undistorted
+// full-resolution pixels, TL TR BR BL: there the frame is a true quadrilateral, so its corners
+// are found even where the lens bends its sides. False when no 4-gon fits.
+bool UndistortedQuad(const std::vector<cv::Point>& coarse_outline, int scale, const CameraModel& camera,
+                     double epsilon_ratio, RefineWorkspace* ws, Quad* ideal);
+
+// Refines `coarse` (undistorted full-resolution pixels, TL TR BR BL) on `rgb` (rgb8, full
+// resolution); an edge is a step of at least `min_contrast` in the colour's opponent channel.
 // False when a side has too little edge support, the lines do not meet inside the image, or the
-// refined corners moved implausibly far: then there is no detection, never a made-up corner.
-bool RefineCorners(const cv::Mat& rgb, Colour colour, const CameraModel& camera, const Quad& coarse,
+// refined corners moved farther than `max_shift_px` (undistorted): then there is no detection, never a made-up corner.
+bool RefineCorners(const cv::Mat& rgb, Colour colour, const CameraModel& camera, const Quad& coarse_ideal,
                    double max_shift_px, double min_contrast, const DetectorOptions& options, RefineWorkspace* ws, RefinedCorners* out);
 
 }  // namespace imav::detector

@@ -13,6 +13,7 @@ enum Colour { kRed = 0, kBlue = 1 };
 // each colour (saturated to 0-255, negatives to 0) and its thresholded mask (255 = the colour).
 // Allocated once per image size and reused.
 struct CoarseMaps {
+  cv::Mat binned;       // CV_8UC3, the image binned (unused at coarse_scale 1)
   cv::Mat opponent[2];  // CV_8UC1
   cv::Mat mask[2];      // CV_8UC1
 };
