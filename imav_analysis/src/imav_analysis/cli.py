@@ -52,7 +52,10 @@ def parser():
         prog="imav_analyze",
         description="Evaluates every PnP method and the EKF in a bag against the simulator's ground truth "
                     "(the paper's Table I and Figures 3 and 5), the detector's corners, the Cramér-Rao bound; "
-                    "exports TUM trajectories. Exit 0: all checks pass; 1: a check missed; 2: unusable input.")
+                    "exports TUM trajectories. Exit 0: all checks pass; 1: a check missed; 2: unusable input.",
+        epilog="Association: an estimate takes the ground-truth sample with its stamp; else, when both "
+               "neighbours lie within the tolerance, the truth interpolated between them (linear, slerp); "
+               "else the nearer within tolerance; else it is unmatched (counted).")
     p.add_argument("bag", help="the rosbag to analyse")
     p.add_argument("--out", help="output directory (default: <bag without .bag>_analysis beside the bag)")
     p.add_argument("--tolerance", type=_positive, default=0.01, metavar="S",
@@ -76,7 +79,7 @@ def parser():
     g.add_argument("--max-rms", type=_source_limit, action="append", default=[], metavar="SOURCE=M",
                    help="position RMS of SOURCE (a method, ekf, or best) at most M metres (repeatable)")
     g.add_argument("--max-ekf-ratio", type=_positive, metavar="R",
-                   help="EKF position RMS at most R times the best single-frame method's")
+                   help="EKF position RMS at most R times the best single-frame method's, over that method's span")
     g.add_argument("--max-crb-ratio", type=_positive, metavar="R",
                    help="best single-frame method's RMS at most R times the Cramér-Rao bound on the same frames")
     g.add_argument("--expect-methods", type=lambda s: [m for m in s.split(",") if m], default=[],
