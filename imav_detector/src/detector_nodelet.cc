@@ -159,15 +159,17 @@ class DetectorNodelet : public nodelet::Nodelet {
     out->image_height = msg->height;
     std::string error;
     cv::Mat rgb;
-    bool ok = CurrentDetector(&error) && ImageAsRgb(msg, &rgb, &error);
-    if (ok) ok = detector_->Detect(rgb, &detections_, &error);
-    if (ok) {
-      for (const FrameDetection& d : detections_) out->landmarks.push_back(ToLandmarkMsg(d));
-    } else {
-      detections_.clear();
+    detections_.clear();
+    // Camera and image problems are throttled apart, so one cannot hide the other.
+    if (!CurrentDetector(&error)) {
       NODELET_WARN_THROTTLE(5.0, "image at %.3f not used (published with no landmarks): %s",
                             msg->header.stamp.toSec(), error.c_str());
+    } else if (!ImageAsRgb(msg, &rgb, &error) || !detector_->Detect(rgb, &detections_, &error)) {
+      NODELET_WARN_THROTTLE(5.0, "bad image at %.3f (published with no landmarks): %s", msg->header.stamp.toSec(),
+                            error.c_str());
     }
+    const bool ok = error.empty();
+    for (const FrameDetection& d : detections_) out->landmarks.push_back(ToLandmarkMsg(d));
     out->processing_time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     landmarks_pub_.publish(out);
     if (ok && debug_wanted_) PublishDebug(*msg, rgb);

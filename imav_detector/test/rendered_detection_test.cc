@@ -118,6 +118,26 @@ TEST_F(RenderedDetection, FindsFramesInViewWithSubpixelCornersAndRightIds) {
   RecordProperty("corner_rms_px", std::to_string(rms));
 }
 
+// The coarse search's binning is a speed knob, not an accuracy one: refinement is at full resolution.
+TEST_F(RenderedDetection, EveryCoarseScaleFindsTheSameCorners) {
+  const ViewPose pose{9.0, 0.5, 1.5, 4.0, 1.0};
+  const auto truth = scenes_->Truth(pose, kRecallMargin);
+  std::vector<uint8_t> pixels = scenes_->Render(pose, sim::RenderSettings(), 11);
+  const cv::Mat rgb(scenes_->camera().height, scenes_->camera().width, CV_8UC3, pixels.data());
+  for (int scale = 1; scale <= 4; ++scale) {
+    DetectorOptions options;
+    options.coarse_scale = scale;
+    LandmarkDetector detector(options, scenes_->camera());
+    std::vector<FrameDetection> out;
+    std::string error;
+    ASSERT_TRUE(detector.Detect(rgb, &out, &error)) << error;
+    ASSERT_EQ(out.size(), 2u) << "coarse_scale " << scale;
+    for (const FrameDetection& d : out) {
+      EXPECT_LT(MaxCornerError(d, truth[d.id == kDoorId ? 0 : 1]), 0.6) << "coarse_scale " << scale << " " << d.id;
+    }
+  }
+}
+
 // Close to the façade and turned, the frames are cut by the image border: they are not reported.
 TEST_F(RenderedDetection, PartialFramesAreNotReported) {
   std::mt19937 rng(7);
