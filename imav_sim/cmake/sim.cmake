@@ -37,3 +37,20 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(simulator_interface_rostest ${catkin_EXPORTED_TARGETS} imav_sim_nodelets)
   imav_strict(simulator_interface_rostest)
 endif()
+
+# Benchmarks: per-step costs (Google Benchmark) and the whole core's real-time factor.
+find_package(benchmark REQUIRED)
+add_executable(imav_sim_benchmark benchmarks/sim_benchmark.cc)
+target_link_libraries(imav_sim_benchmark imav_sim benchmark::benchmark)
+imav_strict(imav_sim_benchmark)
+
+add_executable(imav_sim_rtf benchmarks/sim_rtf_main.cc)
+target_link_libraries(imav_sim_rtf imav_sim imav_sim_render)
+imav_strict(imav_sim_rtf)
+
+# The nodelet's real-time factor with one subscriber to every topic: benchmarks/sim_rtf.launch.
+add_executable(imav_sim_topic_probe benchmarks/sim_topic_probe.cc)
+target_include_directories(imav_sim_topic_probe PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(imav_sim_topic_probe imav_common ${catkin_LIBRARIES})
+add_dependencies(imav_sim_topic_probe ${catkin_EXPORTED_TARGETS})
+imav_strict(imav_sim_topic_probe)
