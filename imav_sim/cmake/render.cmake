@@ -9,6 +9,10 @@ add_library(imav_sim_render
 target_include_directories(imav_sim_render PUBLIC include ${EIGEN3_INCLUDE_DIR})
 target_link_libraries(imav_sim_render PUBLIC imav_common PRIVATE PkgConfig::OSMESA)
 imav_strict(imav_sim_render)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  # The remap's fast path (pmaddubsw, pshufb); DistortionMap::Build refuses a CPU without it.
+  set_source_files_properties(src/render/distortion_map.cc PROPERTIES COMPILE_OPTIONS -mssse3)
+endif()
 
 # render_view: writes the view from a body pose as PNG (OpenCV) or PPM, for eyes and test images.
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)

@@ -28,9 +28,10 @@ TEST_F(DistortionMapTest, OutputPixelsSampleWhereTheirRaysHitThePinholeView) {
       Eigen::Vector2d n;
       ASSERT_TRUE(m_.camera.Undistort(m_.camera.PixelToNormalised({u, v}), &n));
       const Eigen::Vector2d expected(p.fx * n.x() + p.cx, p.fy * n.y() + p.cy);
-      // Weights in 1/256 of a pixel: within half of that.
-      EXPECT_NEAR(map_.Source(u, v).x(), expected.x(), 0.5 / 256 + 1e-9);
-      EXPECT_NEAR(map_.Source(u, v).y(), expected.y(), 0.5 / 256 + 1e-9);
+      // Weights in 1/64 of a pixel: within half of that.
+      const double step = 1.0 / (1 << DistortionMap::kWeightBits);
+      EXPECT_NEAR(map_.Source(u, v).x(), expected.x(), 0.5 * step + 1e-9);
+      EXPECT_NEAR(map_.Source(u, v).y(), expected.y(), 0.5 * step + 1e-9);
       // Every bilinear tap is inside the view.
       EXPECT_GE(expected.minCoeff(), 0.0);
       EXPECT_LT(expected.x() + 1, p.width);

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#ifdef __SSE2__
-#include <emmintrin.h>
+#ifdef __SSSE3__
+#include <tmmintrin.h>
 #endif
 
 namespace imav::sim {
@@ -24,6 +24,12 @@ Eigen::Matrix4d OpticalToClip(const PinholeView& view, double near) {
 }
 
 bool DistortionMap::Build(const CameraModel& camera, double scale, DistortionMap* map, std::string* error) {
+#ifdef __SSSE3__
+  if (!__builtin_cpu_supports("ssse3")) {
+    *error = "this build's distortion remap needs a CPU with SSSE3 (built with -mssse3)";
+    return false;
+  }
+#endif
   if (camera.width <= 0 || camera.height <= 0 || camera.width > 8192 || camera.height > 8192) {
     *error = "camera size " + std::to_string(camera.width) + "x" + std::to_string(camera.height) +
              " is outside 1..8192 pixels";
@@ -80,8 +86,8 @@ bool DistortionMap::Build(const CameraModel& camera, double scale, DistortionMap
     if (wx == one) wx = 0, ++iu;  // rounding reached the next texel
     if (wy == one) wy = 0, ++iv;
     const int gl_row = p.height - 1 - iv;
-    m.taps_[i] = {static_cast<uint32_t>((static_cast<size_t>(gl_row) * p.width + iu) * 4), static_cast<uint16_t>(wx),
-                  static_cast<uint16_t>(wy)};
+    m.taps_[i] = {static_cast<uint32_t>((static_cast<size_t>(gl_row) * p.width + iu) * 4),
+                  {static_cast<uint8_t>(one - wy), static_cast<uint8_t>(wy)}, static_cast<uint16_t>(wx)};
   }
   *map = std::move(m);
   return true;
@@ -92,60 +98,84 @@ Eigen::Vector2d DistortionMap::Source(int u, int v) const {
   const size_t texel = t.offset / 4;
   const int iu = static_cast<int>(texel % pinhole_.width);
   const int iv = pinhole_.height - 1 - static_cast<int>(texel / pinhole_.width);
-  return {iu + t.wx / double(1 << kWeightBits), iv + t.wy / double(1 << kWeightBits)};
+  return {iu + t.wx / double(1 << kWeightBits), iv + t.vertical[1] / double(1 << kWeightBits)};
 }
 
 namespace {
 
-// One output pixel from its tap: the two texels of its source row pair, blended vertically with
-// 7 fractional bits kept, then horizontally to 15, plus the noise, rounded and clamped.
-#ifdef __SSE2__
-// Both texels of a row in one 8-byte load, the vertical blend in 16-bit lanes, the horizontal one
-// by pmaddwd in 32-bit lanes, saturating packs for the clamp.
+constexpr int kOne = 1 << DistortionMap::kWeightBits;
+static_assert(2 * DistortionMap::kWeightBits == SensorNoise::kFracBits, "sample and noise fixed points differ");
+
+// Output pixels [begin, end): the two texels of the source row pair blended vertically, then
+// horizontally, plus the noise, rounded and clamped.
 template <bool kNoise>
-void RemapPixels(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t count,
-                 SensorNoise::Stream stream, uint8_t* rgb) {
-  const __m128i zero = _mm_setzero_si128();
-  const __m128i half = _mm_set1_epi32(1 << (SensorNoise::kFracBits - 1));
+void RemapScalar(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t begin,
+                 size_t end, SensorNoise::Stream* stream, uint8_t* rgb) {
+  constexpr int32_t kHalf = 1 << (SensorNoise::kFracBits - 1);
   int32_t n[4] = {0, 0, 0, 0};
-  for (size_t i = 0; i < count; ++i) {
-    const DistortionMapTap t = taps[i];
-    const uint8_t* a = pinhole_rgba + t.offset;
-    const __m128i top = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(a)), zero);
-    const __m128i bottom = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(a + row_below)), zero);
-    __m128i v = _mm_add_epi16(_mm_mullo_epi16(top, _mm_set1_epi16(static_cast<int16_t>(256 - t.wy))),
-                              _mm_mullo_epi16(bottom, _mm_set1_epi16(static_cast<int16_t>(t.wy))));
-    v = _mm_srli_epi16(v, 1);                         // 8.7: fits pmaddwd's signed lanes
-    v = _mm_unpacklo_epi16(v, _mm_srli_si128(v, 8));  // left/right texel side by side per channel
-    const __m128i w = _mm_set1_epi32(static_cast<int32_t>((uint32_t(t.wx) << 16) | uint32_t(256 - t.wx)));
-    __m128i sum = _mm_madd_epi16(v, w);
-    if (kNoise) {
-      stream.NextTriple(n);
-      sum = _mm_add_epi32(sum, _mm_setr_epi32(n[0], n[1], n[2], 0));  // from registers, not memory
-    }
-    sum = _mm_srai_epi32(_mm_add_epi32(sum, half), SensorNoise::kFracBits);
-    const uint32_t pixel = static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(_mm_packs_epi32(sum, zero), zero)));
-    std::memcpy(rgb + 3 * i, &pixel, 3);  // little-endian: r, g, b first
-  }
-}
-#else
-template <bool kNoise>
-void RemapPixels(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t count,
-                 SensorNoise::Stream stream, uint8_t* rgb) {
-  const int32_t half = 1 << (SensorNoise::kFracBits - 1);
-  int32_t n[4] = {0, 0, 0, 0};
-  for (size_t i = 0; i < count; ++i) {
+  for (size_t i = begin; i < end; ++i) {
     const DistortionMapTap t = taps[i];
     const uint8_t* a = pinhole_rgba + t.offset;
     const uint8_t* b = a + row_below;
-    if (kNoise) stream.NextTriple(n);
+    if (kNoise) stream->NextTriple(n);
     for (int c = 0; c < 3; ++c) {
-      const int32_t left = (a[c] * (256 - t.wy) + b[c] * t.wy) >> 1;
-      const int32_t right = (a[4 + c] * (256 - t.wy) + b[4 + c] * t.wy) >> 1;
-      const int32_t value = (left * (256 - t.wx) + right * t.wx + n[c] + half) >> SensorNoise::kFracBits;
+      const int32_t left = a[c] * t.vertical[0] + b[c] * t.vertical[1];
+      const int32_t right = a[4 + c] * t.vertical[0] + b[4 + c] * t.vertical[1];
+      const int32_t value = (left * (kOne - t.wx) + right * t.wx + n[c] + kHalf) >> SensorNoise::kFracBits;
       rgb[3 * i + c] = static_cast<uint8_t>(std::clamp(value, 0, 255));
     }
   }
+}
+
+#ifdef __SSSE3__
+// The same arithmetic two pixels at a time: each pixel's upper and lower texel pairs interleaved
+// byte by byte for pmaddubsw (vertical), regrouped per channel for pmaddwd (horizontal), packed
+// with saturation (the clamp).
+template <bool kNoise>
+void Remap(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t count,
+           SensorNoise::Stream stream, uint8_t* rgb) {
+  const __m128i half = _mm_set1_epi32(1 << (SensorNoise::kFracBits - 1));
+  const __m128i by_channel = _mm_setr_epi8(0, 1, 8, 9, 2, 3, 10, 11, 4, 5, 12, 13, 6, 7, 14, 15);
+  const __m128i drop_alpha = _mm_setr_epi8(0, 1, 2, 4, 5, 6, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1);
+  auto load_pairs = [](const uint8_t* p, const uint8_t* q) {  // 8 bytes from each
+    return _mm_castpd_si128(_mm_loadh_pd(_mm_castsi128_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))),
+                                         reinterpret_cast<const double*>(q)));
+  };
+  auto horizontal = [&](__m128i vertical, const DistortionMapTap& t) {
+    const int32_t weights = static_cast<int32_t>((uint32_t(t.wx) << 16) | uint32_t(kOne - t.wx));
+    return _mm_madd_epi16(_mm_shuffle_epi8(vertical, by_channel), _mm_set1_epi32(weights));
+  };
+  int32_t n[4] = {0, 0, 0, 0};
+  size_t i = 0;
+  // Stores write 8 bytes for 6: stop one pair early so the last ones stay inside the image.
+  for (; i + 3 < count; i += 2) {
+    const DistortionMapTap ti = taps[i], tj = taps[i + 1];
+    const uint8_t* ai = pinhole_rgba + ti.offset;
+    const uint8_t* aj = pinhole_rgba + tj.offset;
+    const __m128i upper = load_pairs(ai, aj), lower = load_pairs(ai + row_below, aj + row_below);
+    int16_t vi, vj;
+    std::memcpy(&vi, ti.vertical, 2);
+    std::memcpy(&vj, tj.vertical, 2);
+    __m128i si = horizontal(_mm_maddubs_epi16(_mm_unpacklo_epi8(upper, lower), _mm_set1_epi16(vi)), ti);
+    __m128i sj = horizontal(_mm_maddubs_epi16(_mm_unpackhi_epi8(upper, lower), _mm_set1_epi16(vj)), tj);
+    if (kNoise) {
+      stream.NextTriple(n);
+      si = _mm_add_epi32(si, _mm_setr_epi32(n[0], n[1], n[2], 0));  // from registers, not memory
+      stream.NextTriple(n);
+      sj = _mm_add_epi32(sj, _mm_setr_epi32(n[0], n[1], n[2], 0));
+    }
+    si = _mm_srai_epi32(_mm_add_epi32(si, half), SensorNoise::kFracBits);
+    sj = _mm_srai_epi32(_mm_add_epi32(sj, half), SensorNoise::kFracBits);
+    const __m128i bytes = _mm_shuffle_epi8(_mm_packus_epi16(_mm_packs_epi32(si, sj), si), drop_alpha);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(rgb + 3 * i), bytes);
+  }
+  RemapScalar<kNoise>(pinhole_rgba, row_below, taps, i, count, &stream, rgb);
+}
+#else
+template <bool kNoise>
+void Remap(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t count,
+           SensorNoise::Stream stream, uint8_t* rgb) {
+  RemapScalar<kNoise>(pinhole_rgba, row_below, taps, 0, count, &stream, rgb);
 }
 #endif
 
@@ -153,12 +183,11 @@ void RemapPixels(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const Distort
 
 void DistortionMap::Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise, uint64_t noise_seed,
                           uint8_t* rgb) const {
-  static_assert(2 * kWeightBits - 1 == SensorNoise::kFracBits, "sample and noise fixed points differ");
   const ptrdiff_t row_below = -static_cast<ptrdiff_t>(pinhole_.width) * 4;  // GL rows are bottom-up
   if (noise) {
-    RemapPixels<true>(pinhole_rgba, row_below, taps_.data(), taps_.size(), noise->Start(noise_seed), rgb);
+    Remap<true>(pinhole_rgba, row_below, taps_.data(), taps_.size(), noise->Start(noise_seed), rgb);
   } else {
-    RemapPixels<false>(pinhole_rgba, row_below, taps_.data(), taps_.size(), SensorNoise::Stream::Silent(), rgb);
+    Remap<false>(pinhole_rgba, row_below, taps_.data(), taps_.size(), SensorNoise::Stream::Silent(), rgb);
   }
 }
 

@@ -26,10 +26,12 @@ struct PinholeView {
 // a [0, 1] clip range (glClipControl GL_ZERO_TO_ONE): depth = near / z, so 1 at `near`, 0 at infinity.
 Eigen::Matrix4d OpticalToClip(const PinholeView& view, double near);
 
-// Where one output pixel samples: the upper-left texel and the weights of its neighbours.
+// Where one output pixel samples: the upper-left texel and the bilinear weights, in 1/64 pixel
+// (DistortionMap::kWeightBits): positions to 1/128 pixel, and byte-sized weights for pmaddubsw.
 struct DistortionMapTap {
-  uint32_t offset;  // byte offset of the upper-left source texel in the bottom-up RGBA buffer
-  uint16_t wx, wy;  // weights of the right and lower texels, in 1/256
+  uint32_t offset;   // byte offset of the upper-left source texel in the bottom-up RGBA buffer
+  uint8_t vertical[2];  // weights of the upper and the lower texel row, summing to 64
+  uint16_t wx;          // weight of the right texel column (the left one's is 64 - wx)
 };
 
 class DistortionMap {
@@ -46,16 +48,18 @@ class DistortionMap {
   // Bilinear samples of `pinhole_rgba` (pinhole().width x height() RGBA8, rows bottom-up as
   // glReadPixels returns them) at every output pixel's source point, plus `noise` (may be null)
   // from the stream `noise_seed` starts,
-  // rounded and clamped, into `rgb` (width() x height() x 3, rows top-down). Fixed point: the
-  // vertical blend keeps 7 fractional bits, the horizontal one 15, the noise's.
+  // rounded and clamped, into `rgb` (width() x height() x 3, rows top-down). Integer arithmetic
+  // throughout (6 fractional bits after the vertical blend, 12, the noise's, after the horizontal
+  // one), so every build gives the same bytes.
   void Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise, uint64_t noise_seed, uint8_t* rgb) const;
 
   // Where output pixel (u, v) samples the pinhole view, in pinhole pixels (for tests).
   Eigen::Vector2d Source(int u, int v) const;
 
+  static constexpr int kWeightBits = 6;
+
  private:
   using Tap = DistortionMapTap;
-  static constexpr int kWeightBits = 8;
 
   int width_ = 0, height_ = 0;
   PinholeView pinhole_;

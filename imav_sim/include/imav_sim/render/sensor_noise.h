@@ -13,7 +13,7 @@ namespace imav::sim {
 
 class SensorNoise {
  public:
-  static constexpr int kFracBits = 15;     // samples are grey levels * 2^15 (DistortionMap's fixed point)
+  static constexpr int kFracBits = 12;     // samples are grey levels * 2^12 (DistortionMap's fixed point)
   static constexpr double kMaxSigma = 64;  // grey levels; keeps every sample inside int32
 
   explicit SensorNoise(double sigma);  // sigma in [0, kMaxSigma] grey levels
