@@ -59,6 +59,18 @@ bool DistortionMap::Build(const CameraModel& camera, double scale, DistortionMap
       hi = hi.cwiseMax(n);
     }
   }
+  // A folding distortion can still invert pixel by pixel, onto the wrong branch: the sources
+  // must advance with the pixels along every row and column.
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const Eigen::Vector2d& n = source[static_cast<size_t>(v) * w + u];
+      if ((u > 0 && !(n.x() > source[static_cast<size_t>(v) * w + u - 1].x())) ||
+          (v > 0 && !(n.y() > source[static_cast<size_t>(v - 1) * w + u].y()))) {
+        *error = "the lens distortion folds the image at pixel (" + std::to_string(u) + ", " + std::to_string(v) + ")";
+        return false;
+      }
+    }
+  }
   PinholeView p;
   p.fx = scale * camera.K(0, 0);
   p.fy = scale * camera.K(1, 1);
