@@ -1,6 +1,7 @@
 #include "imav_pnp/covariance.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 
 #include "imav_pnp/projection.h"
@@ -28,7 +29,8 @@ bool InvertSpd(const Matrix6d& A, Matrix6d* inverse) {
 
 }  // namespace
 
-PoseCovarianceResult PoseCovariance(const PreparedProblem& p, const Pose& local, double min_depth) {
+PoseCovarianceResult PoseCovariance(const PreparedProblem& p, const Pose& local, double min_depth,
+                                    double min_sigma_px) {
   PoseCovarianceResult out;
   Matrix6d H;
   Eigen::Matrix<double, 6, 1> g;
@@ -48,7 +50,7 @@ PoseCovarianceResult PoseCovariance(const PreparedProblem& p, const Pose& local,
       return out;
     }
   } else {
-    const double s2 = data_cost / (2.0 * p.n - 6.0);
+    const double s2 = std::max(data_cost / (2.0 * p.n - 6.0), min_sigma_px * min_sigma_px);
     out.sigma_px = std::sqrt(s2);
     out.sigma_estimated = true;
     if (!InvertSpd(H + s2 * prior_local, &cov_local)) {

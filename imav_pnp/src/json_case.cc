@@ -93,9 +93,9 @@ bool ParseCase(const std::string& line, PnpProblem* problem, json* id, std::stri
   return true;
 }
 
-json ResultToJson(const json& id, const PnpResult& r) {
+nlohmann::ordered_json ResultToJson(const json& id, const PnpResult& r) {
   if (!r.ok) return ErrorToJson(id, r.status);
-  json out;
+  nlohmann::ordered_json out;
   out["id"] = id;
   out["ok"] = true;
   std::vector<double> R, cov;
@@ -113,8 +113,12 @@ json ResultToJson(const json& id, const PnpResult& r) {
   return out;
 }
 
-json ErrorToJson(const json& id, const std::string& error) {
-  return json{{"id", id}, {"ok", false}, {"error", error}};
+nlohmann::ordered_json ErrorToJson(const json& id, const std::string& error) {
+  nlohmann::ordered_json out;
+  out["id"] = id;
+  out["ok"] = false;
+  out["error"] = error;
+  return out;
 }
 
 std::string SolveLine(Method method, const std::string& line, const PnpOptions& options) {

@@ -133,7 +133,7 @@ PnpResult SolvePnp(Method method, const PnpProblem& problem, const PnpOptions& o
     s << "reprojection RMS " << result.reproj_rms_px << " px exceeds " << options.max_reproj_rms_px << " px";
     return finish(s.str());
   }
-  const PoseCovarianceResult cov = PoseCovariance(p, best, options.min_depth_m);
+  const PoseCovarianceResult cov = PoseCovariance(p, best, options.min_depth_m, options.min_estimated_sigma_px);
   if (!cov.ok) return finish(cov.failure);
   result.covariance = cov.covariance;
   result.sigma_px = cov.sigma_px;

@@ -62,25 +62,36 @@ Polynomial Trimmed(const Polynomial& p) {
   return q;
 }
 
-// The root of p in [a, b], where p(a) and p(b) differ in sign and p is monotonic.
+// The root of p in [a, b], where p(a) and p(b) differ in sign and p is monotonic: Newton while it
+// stays inside the shrinking bracket, the Illinois variant of regula falsi when it does not.
 double Bracketed(const Polynomial& p, const Polynomial& dp, double a, double b) {
-  double fa = p(a);
-  double x = 0.5 * (a + b);
-  for (int it = 0; it < 200; ++it) {
+  double fa = p(a), fb = p(b);
+  int last_side = 0;
+  double x = a - fa * (b - a) / (fb - fa);
+  if (!(x > a && x < b)) x = 0.5 * (a + b);
+  for (int it = 0; it < 100; ++it) {
     const double fx = p(x);
     if (fx == 0.0) return x;
     if ((fx < 0.0) == (fa < 0.0)) {
       a = x;
       fa = fx;
+      if (last_side == -1) fb *= 0.5;  // Illinois: keep the stale end from stalling the secant
+      last_side = -1;
     } else {
       b = x;
+      fb = fx;
+      if (last_side == 1) fa *= 0.5;
+      last_side = 1;
     }
     const double d = dp(x);
-    double next = d != 0.0 ? x - fx / d : 0.5 * (a + b);
-    if (!(next > a && next < b)) next = 0.5 * (a + b);  // Newton left the bracket: bisect
-    if (std::abs(next - x) <= 4e-16 * std::max(1.0, std::abs(x)) || b - a <= 4e-16 * std::max(1.0, std::abs(x))) {
-      return next;
-    }
+    double next = d != 0.0 ? x - fx / d : a;
+    const bool newton = next > a && next < b;
+    if (!newton) next = a - fa * (b - a) / (fb - fa);
+    if (!(next > a && next < b)) next = 0.5 * (a + b);
+    // Newton converges quadratically: once its step is this small the next one is below rounding,
+    // where the polynomial's own rounding noise would only make it wander.
+    const double scale = std::max(1.0, std::abs(x));
+    if ((newton && std::abs(next - x) <= 1e-12 * scale) || b - a <= 4e-16 * scale) return next;
     x = next;
   }
   return x;
@@ -128,9 +139,14 @@ std::vector<double> RealRoots(const Polynomial& p) {
   const Polynomial q = Trimmed(p);
   std::vector<double> roots;
   if (q.degree == 0) return roots;
-  double bound = 0.0;  // Cauchy: every root has |x| <= 1 + max |c_k / c_n|
-  for (int k = 0; k < q.degree; ++k) bound = std::max(bound, std::abs(q.c[k] / q.c[q.degree]));
-  bound += 1.0;
+  // Fujiwara's bound: every root has |x| <= 2 max_k |c_{n-k} / c_n|^(1/k) (tighter than Cauchy's,
+  // so fewer bisections in the outer intervals).
+  double bound = 0.0;
+  for (int k = 1; k <= q.degree; ++k) {
+    const double ratio = std::abs(q.c[q.degree - k] / q.c[q.degree]);
+    bound = std::max(bound, std::pow(k == q.degree ? 0.5 * ratio : ratio, 1.0 / k));
+  }
+  bound = 2.0 * bound * (1.0 + 1e-12) + 1e-300;
   RootsIn(q, -bound, bound, &roots);
   return roots;
 }

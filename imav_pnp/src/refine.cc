@@ -1,6 +1,7 @@
 #include "imav_pnp/refine.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -83,6 +84,8 @@ RefineResult RefinePose(const PreparedProblem& p, const Pose& start_local, int m
     return out;
   }
   double lambda = 1e-6;  // relative damping on diag(H): starts as Gauss-Newton
+  Matrix6d trial_H;
+  Eigen::Matrix<double, 6, 1> trial_g;
   for (out.iterations = 0; out.iterations < max_iterations; ++out.iterations) {
     Matrix6d A = H;
     A.diagonal() *= 1.0 + lambda;
@@ -91,28 +94,41 @@ RefineResult RefinePose(const PreparedProblem& p, const Pose& start_local, int m
     Pose trial;
     trial.R = Exp(step.head<3>()) * out.pose.R;
     trial.t = out.pose.t + step.tail<3>();
-    const double trial_cost = PoseCost(p, trial, min_depth);
-    const double scale = 1.0 + out.pose.t.norm();
-    if (trial_cost <= out.cost) {
-      const double decrease = out.cost - trial_cost;
-      out.pose = trial;
-      lambda = std::max(lambda * 0.1, 1e-12);
-      const bool small_step = step.head<3>().norm() < 1e-12 && step.tail<3>().norm() < 1e-12 * scale;
-      if (small_step || decrease <= 1e-14 * trial_cost || trial_cost == 0.0) {
-        out.cost = trial_cost;
-        out.converged = true;
-        break;
+    // The model's decrease for this step, -2 g.step - step.H.step. Below 1e-8 (cost units: chi^2
+    // with sigmas) or 1e-12 of the cost the pose is within about 1e-4 standard deviations of the
+    // minimum: take this last, tiny step and stop.
+    const double predicted = -2.0 * g.dot(step) - step.dot(H * step);
+    if (predicted <= std::max(1e-8, 1e-12 * out.cost)) {
+      const double last_cost = PoseCost(p, trial, min_depth);
+      if (last_cost <= out.cost) {
+        out.pose = trial;
+        out.cost = last_cost;
       }
-      if (!NormalEquations(p, out.pose, min_depth, true, &H, &g, &out.cost)) break;
+      out.converged = true;
+      break;
+    }
+    double trial_cost = 0.0;
+    if (NormalEquations(p, trial, min_depth, true, &trial_H, &trial_g, &trial_cost) && trial_cost < out.cost) {
+      out.pose = trial;
+      out.cost = trial_cost;
+      H = trial_H;
+      g = trial_g;
+      lambda = std::max(lambda * 0.1, 1e-9);
     } else {
       lambda *= 10.0;
-      if (lambda > 1e12) {  // no descent direction left: at a minimum to numerical precision
+      if (lambda > 1e8) {  // no step lowers the cost: at the minimum to rounding
         out.converged = true;
         break;
       }
     }
   }
   return out;
+}
+
+Pose PlanarFlip(const Pose& local) {
+  const Eigen::Vector3d d = local.t.normalized();
+  const Eigen::Matrix3d mirror = Eigen::Matrix3d::Identity() - 2.0 * d * d.transpose();
+  return {mirror * local.R * Eigen::Vector3d(1.0, 1.0, -1.0).asDiagonal(), local.t};
 }
 
 }  // namespace imav::pnp

@@ -16,8 +16,10 @@ struct PoseCovarianceResult {
 };
 
 // At a local-frame pose of p. With sigmas: (J^T W J + Lambda_prior)^-1. Without:
-// sigma^2 (J^T J + sigma^2 Lambda_prior)^-1 with sigma^2 = |r|^2 / (2n - 6) from the residuals.
-PoseCovarianceResult PoseCovariance(const PreparedProblem& p, const Pose& local, double min_depth);
+// sigma^2 (J^T J + sigma^2 Lambda_prior)^-1 with sigma^2 = |r|^2 / (2n - 6) from the residuals,
+// sigma at least min_sigma_px.
+PoseCovarianceResult PoseCovariance(const PreparedProblem& p, const Pose& local, double min_depth,
+                                    double min_sigma_px);
 
 // The bound for known pixel noise sigma_px on every point (no prior) at an object-frame pose:
 // sigma^2 (J^T J)^-1, the notes' formula (with the distortion Jacobian when dist is not zero).

@@ -17,8 +17,9 @@ namespace imav::pnp {
 // be read (null otherwise).
 bool ParseCase(const std::string& line, PnpProblem* problem, nlohmann::json* id, std::string* error);
 
-nlohmann::json ResultToJson(const nlohmann::json& id, const PnpResult& result);
-nlohmann::json ErrorToJson(const nlohmann::json& id, const std::string& error);
+// Keys in the order above.
+nlohmann::ordered_json ResultToJson(const nlohmann::json& id, const PnpResult& result);
+nlohmann::ordered_json ErrorToJson(const nlohmann::json& id, const std::string& error);
 
 // One input line to one output line (no newline), for any line.
 std::string SolveLine(Method method, const std::string& line, const PnpOptions& options = {});

@@ -57,6 +57,9 @@ struct PnpOptions {
   double min_depth_m = 1e-3;        // cheirality: every point at least this far in front
   int max_refine_iterations = 50;   // `refined` only
   double coplanar_tolerance = 1e-6;  // out-of-plane RMS / in-plane RMS below it: coplanar (ippe)
+  // Without per-point sigmas, the sigma estimated from the residuals is at least this, so a
+  // noise-free fit does not claim a zero covariance.
+  double min_estimated_sigma_px = 0.05;
 };
 
 struct PosePair {

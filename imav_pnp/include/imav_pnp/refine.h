@@ -29,4 +29,10 @@ bool NormalEquations(const PreparedProblem& p, const Pose& local, double min_dep
 
 RefineResult RefinePose(const PreparedProblem& p, const Pose& start_local, int max_iterations, double min_depth);
 
+// The other pose of the planar two-fold ambiguity, to first order: the plane's tilt mirrored
+// about the ray to its centroid, R' = (I - 2 d d^T) R diag(1, 1, -1), t' = t, d = t / |t|. For
+// points on the local plane z = 0 it moves every point along the depth of that ray only, so the
+// image barely changes; refining both starts finds both minima. Needs coplanar local points.
+Pose PlanarFlip(const Pose& local);
+
 }  // namespace imav::pnp

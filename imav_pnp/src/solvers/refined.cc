@@ -5,7 +5,6 @@
 
 #include "imav_pnp/refine.h"
 #include "imav_pnp/so3.h"
-#include "imav_pnp/solvers/ippe.h"
 #include "imav_pnp/solvers/rpnp.h"
 
 namespace imav::pnp {
@@ -14,11 +13,11 @@ int SolveRefined(const PreparedProblem& p, const PnpOptions& options, std::vecto
   poses->clear();
   std::vector<Pose> starts;
   std::string why;
-  if (p.coplanar) SolveIppe(p, options, &starts, &why);
-  if (starts.empty() && SolveRpnp(p, options, &starts, &why) == 0) {
+  if (SolveRpnp(p, options, &starts, &why) == 0) {
     *failure = "refined: no initial solution (" + why + ")";
     return 0;
   }
+  if (p.coplanar) starts = {starts.front(), PlanarFlip(starts.front())};
   std::vector<RefineResult> refined;
   for (const Pose& start : starts) {
     RefineResult r = RefinePose(p, start, options.max_refine_iterations, options.min_depth_m);

@@ -135,7 +135,8 @@ int SolveRpnp(const PreparedProblem& p, const PnpOptions&, std::vector<Pose>* po
     }
     const Eigen::LDLT<Eigen::Matrix3d> Mtt_ldlt(Mtt);
     const Eigen::Matrix3d S = Myy - Myt * Mtt_ldlt.solve(Myt.transpose());
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(S);  // closed form: the smallest eigenvalue is well separated
     const Eigen::Vector3d y = eig.eigenvectors().col(0);
     if (!(std::abs(y(2)) > 0.0)) continue;
     const double angle = std::atan2(y(1) / y(2), y(0) / y(2));

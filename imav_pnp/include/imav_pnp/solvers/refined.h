@@ -1,9 +1,10 @@
 // The paper's missing post-process ("PO"): a robust start, then maximum-likelihood refinement.
 //
-// Starts: IPPE's two solutions for coplanar points (the planar two-fold ambiguity, both kept),
-// RPnP's candidates otherwise (and as a fall-back when IPPE fails). Each start is refined by
-// Levenberg-Marquardt on SO(3) x R^3 (refine.h): pixel residuals of the full camera model weighted
-// by 1/sigma^2, plus the pose prior when one is given. The candidates are returned sorted by that
+// Starts: for coplanar points RPnP's best solution and its planar flip (refine.h: the other pose
+// of the two-fold ambiguity), so both minima are found; RPnP's candidates otherwise. (IPPE's two
+// solutions would serve as well but OpenCV's IPPE costs about three RPnP solves.) Each start is
+// refined by Levenberg-Marquardt on SO(3) x R^3 (refine.h): pixel residuals of the full camera
+// model weighted by 1/sigma^2, plus the pose prior when one is given. The candidates are returned sorted by that
 // cost, so with a prior the choice between the two planar solutions is the posterior's.
 // Preconditions: as RPnP; options.max_refine_iterations bounds each refinement.
 #pragma once
