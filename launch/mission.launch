@@ -17,8 +17,8 @@
   <arg name="mission_file" default="$(find imav_mission)/config/mission.yaml"/>
   <arg name="exit_when_done" default="true" doc="the mission shuts the launch down when it ends (rostests set false)"/>
   <!-- Estimation -->
-  <arg name="pnp_methods" default="iterative epnp rpnp refined" doc="the PnP methods run side by side on every frame"/>
-  <arg name="pnp_method" default="refined" doc="the PnP method whose pose the EKF fuses"/>
+  <arg name="pnp_methods" default="[iterative, epnp, rpnp, refined]" doc="the PnP methods run side by side on every frame (a YAML list)"/>
+  <arg name="pnp_method" default="refined" doc="the PnP method whose pose the EKF fuses (one of pnp_methods)"/>
   <!-- The world -->
   <arg name="ambient" default="0.55" doc="ambient light, fraction of full (0.0 with sun 0.0: darkness)"/>
   <arg name="sun" default="0.45" doc="directional light, fraction of full"/>
@@ -48,23 +48,6 @@
     <param name="num_worker_threads" value="1"/>
   </node>
 
-  <node pkg="nodelet" type="nodelet" name="simulator" args="load imav_sim/Simulator imav_manager" output="screen">
-    <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
-    <param name="camera_info_file" value="$(find imav_common)/config/ardrone_front.yaml"/>
-    <param name="camera_mount_file" value="$(find imav_common)/config/front_camera_mount.yaml"/>
-    <param name="seed" value="$(arg seed)"/>
-    <param name="start_x" value="$(arg start_x)"/>
-    <param name="start_y" value="$(arg start_y)"/>
-    <param name="start_yaw_deg" value="$(arg start_yaw)"/>
-    <param name="ambient" value="$(arg ambient)"/>
-    <param name="sun" value="$(arg sun)"/>
-    <param name="exposure" value="$(arg exposure)"/>
-    <param name="image_noise_sigma" value="$(arg image_noise)"/>
-    <param name="camera_cut_time" value="$(arg camera_cut_time)"/>
-    <param name="lockstep" value="$(arg lockstep)"/>
-    <param name="real_time_factor" value="$(arg real_time_factor)"/>
-  </node>
-
   <node pkg="nodelet" type="nodelet" name="camera_mount_tf" args="load imav_common/CameraMountTf imav_manager" output="screen">
     <param name="camera_mount_file" value="$(find imav_common)/config/front_camera_mount.yaml"/>
   </node>
@@ -77,7 +60,7 @@
 
   <node pkg="nodelet" type="nodelet" name="pnp" args="load imav_pnp/Pnp imav_manager" output="screen">
     <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
-    <param name="methods" value="$(arg pnp_methods)"/>
+    <rosparam param="methods" subst_value="true">$(arg pnp_methods)</rosparam>
   </node>
 
   <node pkg="nodelet" type="nodelet" name="ekf" args="load imav_ekf/Ekf imav_manager" output="screen">
@@ -96,6 +79,25 @@
     <param name="max_tilt_deg" value="12.0"/>
     <param name="max_vz" value="0.7"/>
     <param name="max_yaw_rate_deg" value="100.0"/>
+  </node>
+
+  <!-- The simulator last: it starts stepping once the mission subscribes to sim/tick, which the
+       mission does when the pipeline's nodelets are loaded. -->
+  <node pkg="nodelet" type="nodelet" name="simulator" args="load imav_sim/Simulator imav_manager" output="screen">
+    <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
+    <param name="camera_info_file" value="$(find imav_common)/config/ardrone_front.yaml"/>
+    <param name="camera_mount_file" value="$(find imav_common)/config/front_camera_mount.yaml"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="start_x" value="$(arg start_x)"/>
+    <param name="start_y" value="$(arg start_y)"/>
+    <param name="start_yaw_deg" value="$(arg start_yaw)"/>
+    <param name="ambient" value="$(arg ambient)"/>
+    <param name="sun" value="$(arg sun)"/>
+    <param name="exposure" value="$(arg exposure)"/>
+    <param name="image_noise_sigma" value="$(arg image_noise)"/>
+    <param name="camera_cut_time" value="$(arg camera_cut_time)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
   </node>
 
   <!-- rosbag record takes the topics as regular expressions (-e), matched whole. -->

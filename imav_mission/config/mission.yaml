@@ -40,6 +40,9 @@ behaviours:
   # 3 m in front of the window keeps its whole frame in the camera's +-18 deg vertical view; the
   # door's frame is 2.1 m tall from the floor, so it needs 4 m with the camera at its centre height.
   - align_with_entry: {distance: 3.0, door_distance: 4.0, speed: 0.8, tolerance: 0.15, timeout_s: 45.0}
-  - cross_entry: {speed: 0.4, beyond: 1.0, timeout_s: 30.0}
-  - go_to_point_inside: {point: landing_zone_centre, altitude: 1.2, speed: 0.4, tolerance: 0.15, timeout_s: 30.0}
+  # No landmark is in view from about 2 m before the façade to the landing: the EKF dead-reckons on
+  # the on-board velocity, whose bias drifts (about 0.05 m/s at 2 sigma after 20 s), so the crossing
+  # and the leg inside are flown briskly: drift grows with the time spent blind, not the distance.
+  - cross_entry: {speed: 0.7, beyond: 1.0, timeout_s: 30.0}
+  - go_to_point_inside: {point: landing_zone_centre, altitude: 1.0, speed: 0.7, tolerance: 0.15, timeout_s: 30.0}
   - land: {}

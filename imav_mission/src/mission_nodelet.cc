@@ -7,11 +7,15 @@
 // ekf), or detector/landmarks for it (pose_source ground_truth, no EKF needed); before the pipeline
 // has answered any frame (nodelets still loading) it does not wait. Time is the tick's
 // stamp; nothing reads ros::Time::now() for the algorithm.
+// The simulator starts once sim/tick has a subscriber, so the mission subscribes only when the
+// pipeline's nodelets have advertised their outputs (the master lists them): then no early frame
+// is lost to a nodelet still loading, and a seed repeats its flight whatever the loading order.
 //
 // Parameters (private, read once): arena_file, mission_file (required); result_file (""=none);
 // pose_source (ekf | ground_truth); entry ("" = the mission file's choice; window | door);
 // max_tilt_deg (12), max_vz (0.7), max_yaw_rate_deg (100): the drone's limits, as the simulator's;
 // lockstep (true); exit_when_done (true: ros::requestShutdown when the mission ends);
+// pipeline_wait_s (20, wall seconds to wait for the pipeline's nodelets, see below);
 // stall_timeout_s (30, wall seconds without a tick: the mission ends as "simulator_stalled").
 #include <imav_msgs/Collision.h>
 #include <imav_msgs/SimTick.h>
@@ -25,6 +29,8 @@
 #include <fstream>
 #include <memory>
 #include <pluginlib/class_list_macros.hpp>
+#include <ros/master.h>
+#include <vector>
 
 #include "imav_common/names.h"
 #include "imav_mission/mission_messages.h"
@@ -49,6 +55,7 @@ class MissionNodelet : public nodelet::Nodelet {
     pnh.param("lockstep", lockstep_, true);
     pnh.param("exit_when_done", exit_when_done_, true);
     pnh.param("stall_timeout_s", stall_timeout_s_, 30.0);
+    pnh.param("pipeline_wait_s", pipeline_wait_s_, 20.0);
     limits_.max_tilt = max_tilt_deg * M_PI / 180.0;
     limits_.max_yaw_rate = max_yaw_rate_deg * M_PI / 180.0;
 
@@ -58,6 +65,7 @@ class MissionNodelet : public nodelet::Nodelet {
     else if (pose_source_ != "ekf" && pose_source_ != "ground_truth") bad = "~pose_source must be ekf or ground_truth, got '" + pose_source_ + "'";
     else if (!entry.empty() && entry != "window" && entry != "door") bad = "~entry must be window, door or empty, got '" + entry + "'";
     else if (!(stall_timeout_s_ > 0.0)) bad = "~stall_timeout_s must be > 0";
+    else if (!(pipeline_wait_s_ >= 0.0)) bad = "~pipeline_wait_s must be >= 0";
     else bad = ValidateLimits(limits_);
     if (!bad.empty()) {
       NODELET_FATAL("mission refuses to start: %s", bad.c_str());
@@ -91,7 +99,6 @@ class MissionNodelet : public nodelet::Nodelet {
     state_pub_ = nh.advertise<imav_msgs::MissionState>(topics::kMissionState, 10, true);
     ack_pub_ = nh.advertise<imav_msgs::SimTick>(topics::kSimAck, 10);
 
-    tick_sub_ = nh.subscribe(topics::kSimTick, 10, &MissionNodelet::OnTick, this);
     gt_sub_ = nh.subscribe(topics::kGroundTruth, 10, &MissionNodelet::OnGroundTruth, this);
     landmarks_sub_ = nh.subscribe(topics::kLandmarks, 10, &MissionNodelet::OnLandmarks, this);
     navdata_sub_ = nh.subscribe(topics::kNavdata, 10, &MissionNodelet::OnNavdata, this);
@@ -101,6 +108,34 @@ class MissionNodelet : public nodelet::Nodelet {
       status_sub_ = nh.subscribe(topics::kEkfStatus, 10, &MissionNodelet::OnEkfStatus, this);
     }
     watchdog_ = nh.createWallTimer(ros::WallDuration(1.0), &MissionNodelet::OnWatchdog, this);
+    pipeline_topics_ = {topics::kLandmarks};
+    if (pose_source_ == "ekf") pipeline_topics_ = {topics::kLandmarks, topics::kPnpFrame, topics::kEkfStatus, topics::kEkfOdom};
+    init_wall_ = ros::WallTime::now();
+    pipeline_timer_ = nh.createWallTimer(ros::WallDuration(0.05), &MissionNodelet::OnPipelineCheck, this);
+  }
+
+  // Subscribes to sim/tick once every pipeline output is advertised (or after pipeline_wait_s).
+  void OnPipelineCheck(const ros::WallTimerEvent&) {
+    if (tick_sub_) return;
+    ros::master::V_TopicInfo advertised;
+    ros::master::getTopics(advertised);
+    std::string missing;
+    for (const std::string& name : pipeline_topics_) {
+      const std::string resolved = getNodeHandle().resolveName(name);
+      bool found = false;
+      for (const auto& info : advertised) found = found || info.name == resolved;
+      if (!found) missing += " " + resolved;
+    }
+    const bool late = (ros::WallTime::now() - init_wall_).toSec() > pipeline_wait_s_;
+    if (!missing.empty() && !late) return;
+    if (!missing.empty()) {
+      NODELET_WARN("the pipeline is incomplete after %.0f s (nobody advertises%s): starting anyway", pipeline_wait_s_,
+                   missing.c_str());
+    } else {
+      NODELET_INFO("pipeline ready: subscribing to %s, the simulator starts", topics::kSimTick);
+    }
+    pipeline_timer_.stop();
+    tick_sub_ = getNodeHandle().subscribe(topics::kSimTick, 10, &MissionNodelet::OnTick, this);
   }
 
   void OnTick(const imav_msgs::SimTickConstPtr& tick) {
@@ -278,7 +313,10 @@ class MissionNodelet : public nodelet::Nodelet {
   std::string result_file_, pose_source_;
   DroneLimits limits_;
   bool lockstep_ = true, exit_when_done_ = true;
-  double stall_timeout_s_ = 30.0;
+  double stall_timeout_s_ = 30.0, pipeline_wait_s_ = 20.0;
+  std::vector<std::string> pipeline_topics_;
+  ros::WallTime init_wall_;
+  ros::WallTimer pipeline_timer_;
   Arena arena_;
   std::unique_ptr<StateMachine> machine_;
   // What the mission knows.
