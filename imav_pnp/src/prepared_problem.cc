@@ -147,6 +147,9 @@ std::string Prepare(const PnpProblem& problem, double coplanar_tolerance, Prepar
     p.weight(j) = p.has_sigma ? 1.0 / (problem.sigma_px[j] * problem.sigma_px[j]) : 1.0;
   }
   if (p.coplanar) {
+    // Put the points exactly on the plane z = 0: the solvers' planar paths test for it, and the
+    // change is below coplanar_tolerance of the spread.
+    p.object_local.row(2).setZero();
     // A plane seen edge-on images as a line: the camera sits in the plane and the pose is not
     // determined.
     const Eigen::Vector2d mean = p.normalised.rowwise().mean();
