@@ -17,6 +17,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdlib>
 #include <optional>
 
 #include "imav_sim/render/distortion_map.h"
@@ -281,6 +282,8 @@ bool OsMesaRenderer::Init(std::string* error) {
   const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
                          OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
                          OSMESA_CONTEXT_MAJOR_VERSION, 4, OSMESA_CONTEXT_MINOR_VERSION, 5, 0};
+  // llvmpipe unless the caller chose otherwise: softpipe draws other pixels (platform notes).
+  setenv("GALLIUM_DRIVER", "llvmpipe", 0);
   context_ = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!context_) {
     SetError(error, "OSMesaCreateContextAttribs could not create an OpenGL 4.5 core context (is Mesa's llvmpipe available?)");
