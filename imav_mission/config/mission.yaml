@@ -12,6 +12,8 @@ safety:
   search_timeout_s: 15.0       # hold and search this long, then land outside
   camera_timeout_s: 0.5        # 15 frames at 30 Hz without an image: the stream stopped
   hover_before_land_s: 2.0     # emergency: hover this long, then land
+  recover_s: 1.0               # before the entry, an EKF running again this long (re-initialised
+  max_recoveries: 2            # from a fresh PnP pose) lets the mission resume, this many times
   sigma_factor: 3.0            # cross only when 3 sigma of position fits in the entry's clearance
   drone_half_width: 0.26       # AR.Drone 2.0 indoor hull, 0.52 m across
   drone_half_height: 0.08

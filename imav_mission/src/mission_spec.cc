@@ -192,6 +192,11 @@ MissionSpec ParseMissionSpec(const std::string& yaml_text, const Arena& arena) {
     f.Positive("search_timeout_s", &s.search_timeout_s);
     f.Positive("camera_timeout_s", &s.camera_timeout_s);
     f.Number("hover_before_land_s", &s.hover_before_land_s, 0.0);
+    f.Positive("recover_s", &s.recover_s);
+    double max_recoveries = s.max_recoveries;
+    f.Number("max_recoveries", &max_recoveries, 0.0);
+    if (max_recoveries != std::floor(max_recoveries) || max_recoveries > 100) Fail("safety.max_recoveries", "must be a whole number in [0, 100]");
+    s.max_recoveries = static_cast<int>(max_recoveries);
     f.Positive("sigma_factor", &s.sigma_factor);
     f.Positive("drone_half_width", &s.drone_half_width);
     f.Positive("drone_half_height", &s.drone_half_height);

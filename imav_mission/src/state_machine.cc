@@ -82,9 +82,15 @@ void StateMachine::NextBehaviour(double t) {
 }
 
 void StateMachine::Fail(double t, const std::string& reason, const std::string& text, bool hover_first) {
-  if (reason_.empty()) reason_ = reason;
   Decide(t, text);
-  Enter(hover_first ? MissionState::kEmergencyHover : MissionState::kLand, t);
+  if (hover_first) {
+    hover_reason_ = reason;  // becomes the mission's reason only if the hover ends in a landing
+    hover_resume_state_ = state_;
+    Enter(MissionState::kEmergencyHover, t);
+    return;
+  }
+  if (reason_.empty()) reason_ = reason;
+  Enter(MissionState::kLand, t);
 }
 
 bool StateMachine::EntrySeen(const Observation& obs, const std::string& id) const {
@@ -332,6 +338,33 @@ Output StateMachine::StepHoldSearch(const Observation& obs) {
   return Fly(obs);
 }
 
+// Hover (zeros: the drone's own hold), then land. An EKF that re-initialised and runs steadily
+// with landmarks in view before the entry is as good as new: the mission resumes, a few times at most.
+Output StateMachine::StepEmergencyHover(const Observation& obs) {
+  const Safety& s = spec_.safety;
+  const bool may_recover = hover_reason_ == "ekf_lost" && !crossed_ && recoveries_ < s.max_recoveries &&
+                           hover_resume_state_ != MissionState::kCross && hover_resume_state_ != MissionState::kGoInside;
+  if (may_recover && obs.health == FilterHealth::kRunning && obs.have_estimate && LandmarkSeen(obs)) {
+    if (t_ready_since_ == kNever) t_ready_since_ = obs.t;
+    if (obs.t - t_ready_since_ >= s.recover_s) {
+      ++recoveries_;
+      Decide(obs.t, Fmt("the EKF runs again (%.1f s, landmarks in view): resuming, recovery %.0f", s.recover_s,
+                        recoveries_) +
+                        std::string(" of at most ") + std::to_string(s.max_recoveries));
+      Enter(hover_resume_state_, obs.t);
+      return {};
+    }
+  } else {
+    t_ready_since_ = kNever;
+  }
+  if (obs.t - t_state_ >= s.hover_before_land_s) {
+    if (reason_.empty()) reason_ = hover_reason_;
+    Decide(obs.t, Fmt("hovered %.1f s: landing", obs.t - t_state_));
+    Enter(MissionState::kLand, obs.t);
+  }
+  return {};
+}
+
 Output StateMachine::StepLand(const Observation& obs) {
   Output out;
   if (obs.flight == Flight::kLanded && command_sent_) {
@@ -376,12 +409,7 @@ Output StateMachine::Step(const Observation& obs) {
     case MissionState::kAlign: return StepAlign(obs);
     case MissionState::kCross: return StepCross(obs);
     case MissionState::kHoldSearch: return StepHoldSearch(obs);
-    case MissionState::kEmergencyHover:
-      if (obs.t - t_state_ >= spec_.safety.hover_before_land_s) {
-        Decide(obs.t, Fmt("hovered %.1f s: landing", obs.t - t_state_));
-        Enter(MissionState::kLand, obs.t);
-      }
-      return {};
+    case MissionState::kEmergencyHover: return StepEmergencyHover(obs);
     case MissionState::kLand: return StepLand(obs);
     case MissionState::kDone: return {};
   }

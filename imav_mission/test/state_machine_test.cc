@@ -221,6 +221,39 @@ TEST(StateMachine, EkfLostHoversThenLands) {
   EXPECT_EQ(w.flight, Flight::kLanded);
 }
 
+TEST(StateMachine, EkfLostBrieflyBeforeTheEntryResumes) {
+  World w;
+  StateMachine mission(w.spec, w.arena, w.drone.limits);
+  double lost_at = -1.0;
+  w.each_step = [&](World& world) {
+    if (mission.state() == MissionState::kAlign && lost_at < 0.0 && world.t > 6.0) lost_at = world.t;
+    world.health = lost_at > 0.0 && world.t < lost_at + 0.1 ? FilterHealth::kLost : FilterHealth::kRunning;
+  };
+  w.Run(&mission, 200.0);
+  EXPECT_TRUE(w.Visited(MissionState::kEmergencyHover));
+  EXPECT_EQ(mission.reason(), "completed");
+  EXPECT_TRUE(mission.crossed());
+}
+
+TEST(StateMachine, EkfLostAgainAndAgainLandsAfterTheLastRecovery) {
+  World w;
+  StateMachine mission(w.spec, w.arena, w.drone.limits);
+  int hovers = 0;
+  MissionState previous = MissionState::kTakeOff;
+  w.each_step = [&](World& world) {
+    // Lost for 0.1 s every 3 s once aligning: each loss costs a recovery.
+    const bool lose = world.t > 6.0 && std::fmod(world.t, 3.0) < 0.1;
+    world.health = lose ? FilterHealth::kLost : FilterHealth::kRunning;
+    if (mission.state() == MissionState::kEmergencyHover && previous != MissionState::kEmergencyHover) ++hovers;
+    previous = mission.state();
+  };
+  w.Run(&mission, 200.0);
+  EXPECT_EQ(mission.reason(), "ekf_lost");
+  EXPECT_EQ(hovers, w.spec.safety.max_recoveries + 1);
+  EXPECT_FALSE(mission.crossed());
+  EXPECT_EQ(w.flight, Flight::kLanded);
+}
+
 TEST(StateMachine, UncertainEstimateNeverCrosses) {
   World w;
   w.sigma = 0.5;  // far more than the window's 0.24 m clearance allows

@@ -44,6 +44,8 @@ struct Safety {
   double search_timeout_s = 15.0;     // hold and search at most this long, then land
   double camera_timeout_s = 0.5;      // no image for this long: the stream stopped
   double hover_before_land_s = 2.0;   // emergency: hover this long, then land
+  double recover_s = 1.0;             // the EKF running again this long (before the entry): resume
+  int max_recoveries = 2;             // ... at most this many times in a mission
   double sigma_factor = 3.0;          // sigma_factor * position sigma must fit in the clearance
   double drone_half_width = 0.26;     // m: the indoor hull's half span
   double drone_half_height = 0.08;    // m

@@ -5,7 +5,8 @@
 // go_to_point_inside -> land -> done, following the spec's behaviours, plus the safety states
 //   hold_search:     the landmarks were lost before the entry; back away facing the façade,
 //                    resume when one is seen again;
-//   emergency_hover: the EKF is lost or the camera stream stopped; hover, then land;
+//   emergency_hover: the EKF is lost or the camera stream stopped; hover, then land (before the
+//                    entry, an EKF that runs again steadily lets the mission resume);
 // and every failure (timeouts included) ends in land, then done, with its reason kept.
 #pragma once
 
@@ -88,6 +89,7 @@ class StateMachine {
   Output StepAlign(const Observation& obs);
   Output StepCross(const Observation& obs);
   Output StepHoldSearch(const Observation& obs);
+  Output StepEmergencyHover(const Observation& obs);
   Output StepLand(const Observation& obs);
 
   MissionSpec spec_;
@@ -107,6 +109,9 @@ class StateMachine {
   bool ever_image_ = false;
   bool crossed_ = false;
   MissionState resume_state_ = MissionState::kFindFacade;  // after hold_search
+  MissionState hover_resume_state_ = MissionState::kFindFacade;  // after an emergency hover that recovers
+  std::string hover_reason_;
+  int recoveries_ = 0;
   std::string entry_;
   std::string reason_;
   Target target_;
