@@ -21,6 +21,7 @@
 #include <Eigen/Geometry>
 #include <boost/make_shared.hpp>
 #include <memory>
+#include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 
 #include "imav_common/arena.h"
@@ -84,8 +85,11 @@ class PnpNodelet : public nodelet::Nodelet {
       return;
     }
     std::vector<std::string> names;
-    if (!pnh.getParam("methods", names)) {
+    if (!pnh.hasParam("methods")) {
       for (Method m : AllMethods()) names.push_back(MethodName(m));
+    } else if (!pnh.getParam("methods", names)) {
+      NODELET_FATAL("~methods must be a list of method names, e.g. [refined, rpnp]");
+      return;
     }
     if (names.empty()) {
       NODELET_FATAL("~methods is empty: name at least one PnP method");
@@ -121,6 +125,7 @@ class PnpNodelet : public nodelet::Nodelet {
   }
 
   void OnCameraInfo(const sensor_msgs::CameraInfo::ConstPtr& info) {
+    std::lock_guard<std::mutex> lock(camera_mutex_);  // a multi-threaded manager may run both callbacks at once
     camera_problem_ = "";
     const bool plumb_bob = info->distortion_model == "plumb_bob" || (info->distortion_model.empty() && info->D.empty());
     if (!plumb_bob || info->D.size() > 5) {
@@ -141,7 +146,9 @@ class PnpNodelet : public nodelet::Nodelet {
   }
 
   // The static mount, looked up without blocking until it is there.
-  bool HaveMount() {
+  bool Mount(Eigen::Isometry3d* body_to_camera) {
+    std::lock_guard<std::mutex> lock(mount_mutex_);
+    *body_to_camera = body_to_camera_;
     if (have_mount_) return true;
     std::string why;
     if (!tf_buffer_->canTransform(frames::kBase, frames::kFrontCameraOptical, ros::Time(0), &why)) return false;
@@ -149,6 +156,7 @@ class PnpNodelet : public nodelet::Nodelet {
       body_to_camera_ = ToIsometry(
           tf_buffer_->lookupTransform(frames::kBase, frames::kFrontCameraOptical, ros::Time(0)).transform);
       have_mount_ = true;
+      *body_to_camera = body_to_camera_;
     } catch (const tf2::TransformException& e) {
       NODELET_WARN_THROTTLE(5.0, "pnp: %s", e.what());
     }
@@ -166,14 +174,18 @@ class PnpNodelet : public nodelet::Nodelet {
     const DetectionPoints points = CollectPoints(*msg, arena_);
     for (const std::string& s : points.skipped) NODELET_WARN_THROTTLE(5.0, "pnp: skipped %s", s.c_str());
     std::string common_failure;
-    if (!have_camera_) {
-      common_failure = camera_problem_.empty() ? std::string("no camera_info on ") + topics::kFrontCameraInfo + " yet"
-                                               : camera_problem_;
-    }
-    const bool mount = HaveMount();
     PnpProblem problem;
-    problem.K = K_;
-    problem.dist = dist_;
+    {
+      std::lock_guard<std::mutex> lock(camera_mutex_);
+      if (!have_camera_) {
+        common_failure = camera_problem_.empty() ? std::string("no camera_info on ") + topics::kFrontCameraInfo + " yet"
+                                                 : camera_problem_;
+      }
+      problem.K = K_;
+      problem.dist = dist_;
+    }
+    Eigen::Isometry3d body_to_camera;
+    const bool mount = Mount(&body_to_camera);
     problem.object_points = points.object_points;
     problem.image_points = points.image_points;
     problem.sigma_px = points.sigma_px;
@@ -199,7 +211,7 @@ class PnpNodelet : public nodelet::Nodelet {
                      " yet (world_in_camera is solved)";
       }
       if (est.ok) {
-        est.base_in_world = ToPoseWithCovariance(BodyInWorld(r.R, r.t, r.covariance, body_to_camera_));
+        est.base_in_world = ToPoseWithCovariance(BodyInWorld(r.R, r.t, r.covariance, body_to_camera));
         Publish(out.pose, msg->header.stamp, est.base_in_world);
         Publish(out.camera_pose, msg->header.stamp,
                 ToPoseWithCovariance(BodyInWorld(r.R, r.t, r.covariance, Eigen::Isometry3d::Identity())));
@@ -226,6 +238,7 @@ class PnpNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   ros::Publisher frame_pub_;
   ros::Subscriber camera_info_sub_, detections_sub_;
+  std::mutex camera_mutex_, mount_mutex_;
   bool have_camera_ = false;
   std::string camera_problem_;
   Eigen::Matrix3d K_ = Eigen::Matrix3d::Identity();
