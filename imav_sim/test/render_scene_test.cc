@@ -154,6 +154,35 @@ TEST_F(RenderSceneTest, DistractorsAreDrawn) {
   EXPECT_LT(without.O2(px.x(), px.y()), 10.0);
 }
 
+TEST_F(RenderSceneTest, DistractorsHideFramesInFrontAndAreHiddenBehindWalls) {
+  const Eigen::Isometry3d pose = test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0);
+  const double x = m_.arena.FacadeX();
+  // A grey box just in front of the door's left bar, and a blue one inside the house behind the
+  // façade wall between door and window.
+  RenderSettings s = test::NoiseFree();
+  s.distractors.push_back({{x - 0.3, 2.3, 0.8}, {x - 0.1, 2.7, 1.2}, {0.5, 0.5, 0.5}});
+  s.distractors.push_back({{x + 0.5, -0.2, 0.5}, {x + 1.0, 0.2, 1.5}, {0.1, 0.1, 0.9}});
+  const Image image = Render(pose, s);
+  const Eigen::Vector2i bar = PixelOf(pose, {x, 2.5, 1.0});
+  EXPECT_LT(std::abs(image.O1(bar.x(), bar.y())), 3.0) << "the door's bar shows through the box in front of it";
+  const Eigen::Vector2i hidden = PixelOf(pose, {x, 0.0, 1.0});
+  EXPECT_LT(image.O2(hidden.x(), hidden.y()), 0.0) << "the box behind the wall shows through it";
+}
+
+TEST_F(RenderSceneTest, ExposureScalesTheImageAndSaturates) {
+  const Eigen::Isometry3d pose = test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0);
+  RenderSettings s = test::NoiseFree();
+  const Image normal = Render(pose, s);
+  s.exposure = 1.5;
+  const Image bright = Render(pose, s);
+  const Eigen::Vector2i wall = PixelOf(pose, {m_.arena.FacadeX(), 0.0, 1.0});
+  const Eigen::Vector2i sky = PixelOf(pose, {m_.arena.FacadeX(), 0.0, 3.6});
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(bright.At(wall.x(), wall.y())[c], 1.5 * normal.At(wall.x(), wall.y())[c], 1.5);
+    EXPECT_NEAR(bright.At(sky.x(), sky.y())[c], std::min(255.0, 1.5 * 255 * m_.arena.sky_colour[c]), 1.0);
+  }
+}
+
 TEST_F(RenderSceneTest, RefusesBadInputs) {
   const Eigen::Isometry3d pose = test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0);
   std::vector<uint8_t> rgb;
