@@ -45,7 +45,11 @@ class Renderer {
 };
 
 // The OSMesa renderer for `arena` seen through `camera` (its distortion applied to the image).
-// Returns null with a reason in `error` when no context can be created.
+// Returns null with a reason in `error` when no context can be created or the camera is unusable.
+// Pixels are 255 x linear radiance (albedo x (ambient + sun x cosine) x exposure; no gamma). The
+// door and window frames have exactly anti-aliased edges (corners within 0.2 px of
+// CameraModel::Project); other edges are not anti-aliased. Set GALLIUM_DRIVER=llvmpipe (the
+// default it sets when unset) for reproducible pixels; one instance per thread at a time.
 std::unique_ptr<Renderer> MakeOsMesaRenderer(const Arena& arena, const CameraModel& camera, std::string* error);
 
 }  // namespace imav::sim
