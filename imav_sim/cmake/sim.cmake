@@ -36,6 +36,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(simulator_interface_rostest ${catkin_LIBRARIES})
   add_dependencies(simulator_interface_rostest ${catkin_EXPORTED_TARGETS} imav_sim_nodelets)
   imav_strict(simulator_interface_rostest)
+
+  add_rostest_gtest(simulator_bad_input_rostest test/simulator_bad_input.test test/simulator_bad_input_rostest.cc)
+  target_include_directories(simulator_bad_input_rostest PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(simulator_bad_input_rostest ${catkin_LIBRARIES})
+  add_dependencies(simulator_bad_input_rostest ${catkin_EXPORTED_TARGETS} imav_sim_nodelets)
+  imav_strict(simulator_bad_input_rostest)
 endif()
 
 # Benchmarks: per-step costs (Google Benchmark) and the whole core's real-time factor.

@@ -12,10 +12,12 @@ constexpr double kDeg = M_PI / 180.0;
 
 class Reader {
  public:
-  Reader(const ros::NodeHandle& pnh, std::ostringstream* log) : pnh_(pnh), log_(log) {}
+  Reader(const ros::NodeHandle& pnh, std::ostringstream* log, std::ostringstream* error)
+      : pnh_(pnh), log_(log), error_(error) {}
   template <typename T>
   void Get(const std::string& name, T* value) {
     const bool given = pnh_.getParam(name, *value);
+    if (!given && pnh_.hasParam(name)) *error_ << name << " has the wrong type; ";
     *log_ << "  " << name << " = " << *value << (given ? "" : " (default)") << "\n";
   }
   void Deg(const std::string& name, double* radians) {
@@ -23,10 +25,15 @@ class Reader {
     Get(name, &deg);
     *radians = deg * kDeg;
   }
-  void Vector3(const std::string& name, Eigen::Vector3d* v, std::ostringstream* error) {
+  void Vector3(const std::string& name, Eigen::Vector3d* v) {
+    std::ostringstream* error = error_;
     std::vector<double> xs;
-    if (!pnh_.getParam(name, xs)) {
+    if (!pnh_.hasParam(name)) {
       *log_ << "  " << name << " = [" << v->transpose() << "] (default)\n";
+      return;
+    }
+    if (!pnh_.getParam(name, xs)) {
+      *error << name << " must be a list of 3 numbers; ";
       return;
     }
     if (xs.size() != 3) {
@@ -40,13 +47,14 @@ class Reader {
  private:
   const ros::NodeHandle& pnh_;
   std::ostringstream* log_;
+  std::ostringstream* error_;
 };
 
 }  // namespace
 
 bool ReadSettings(const ros::NodeHandle& pnh, NodeletSettings* s, std::string* log, std::string* error) {
   std::ostringstream l, e;
-  Reader r(pnh, &l);
+  Reader r(pnh, &l, &e);
   s->arena_file = DefaultArenaPath();
   s->camera_info_file = DefaultCameraInfoPath();
   s->camera_mount_file = DefaultCameraMountPath();
@@ -116,7 +124,7 @@ bool ReadSettings(const ros::NodeHandle& pnh, NodeletSettings* s, std::string* l
   r.Get("render", &s->render);
   r.Get("ambient", &g.ambient);
   r.Get("sun", &g.sun);
-  r.Vector3("sun_direction", &g.sun_direction, &e);
+  r.Vector3("sun_direction", &g.sun_direction);
   r.Get("exposure", &g.exposure);
   r.Get("image_noise_sigma", &g.noise_sigma);
   r.Get("motion_blur_samples", &g.motion_blur_samples);
