@@ -31,6 +31,7 @@ controller:
   integral_limit: 0.5
   drag_ff: 1.0
   max_speed_xy: 0.8
+  max_accel_xy: 0.6            # gentle starts: the EKF and the camera prefer them
   kp_z: 1.2
   max_speed_z: 0.5
   kp_yaw: 1.5

@@ -26,16 +26,16 @@ double WrapAngle(double a) {
 }
 
 std::string ValidateGains(const ControllerGains& g) {
-  const double gains[] = {g.kp_pos_xy, g.kp_vel_xy, g.ki_vel_xy, g.integral_limit, g.drag_ff,
-                          g.max_speed_xy, g.kp_z, g.max_speed_z, g.kp_yaw, g.max_yaw_rate};
+  const double gains[] = {g.kp_pos_xy, g.kp_vel_xy, g.ki_vel_xy, g.integral_limit, g.drag_ff, g.max_speed_xy,
+                          g.max_accel_xy, g.kp_z, g.max_speed_z, g.kp_yaw, g.max_yaw_rate};
   for (double v : gains) {
     if (!std::isfinite(v) || v < 0.0) return "controller gains and limits must be finite and >= 0";
   }
   if (g.kp_pos_xy <= 0.0 || g.kp_vel_xy <= 0.0 || g.kp_z <= 0.0 || g.kp_yaw <= 0.0) {
     return "controller: kp_pos_xy, kp_vel_xy, kp_z and kp_yaw must be > 0";
   }
-  if (g.max_speed_xy <= 0.0 || g.max_speed_z <= 0.0 || g.max_yaw_rate <= 0.0) {
-    return "controller: max_speed_xy, max_speed_z and max_yaw_rate must be > 0";
+  if (g.max_speed_xy <= 0.0 || g.max_accel_xy <= 0.0 || g.max_speed_z <= 0.0 || g.max_yaw_rate <= 0.0) {
+    return "controller: max_speed_xy, max_accel_xy, max_speed_z and max_yaw_rate must be > 0";
   }
   return "";
 }
@@ -51,7 +51,10 @@ std::string ValidateLimits(const DroneLimits& l) {
 PositionController::PositionController(const ControllerGains& gains, const DroneLimits& limits)
     : gains_(gains), limits_(limits) {}
 
-void PositionController::Reset() { integral_.setZero(); }
+void PositionController::Reset() {
+  integral_.setZero();
+  have_velocity_sp_ = false;
+}
 
 Command PositionController::Update(const State& state, const Target& target, double dt) {
   Command cmd;
@@ -65,8 +68,12 @@ Command PositionController::Update(const State& state, const Target& target, dou
 
   // Outer loop: position -> velocity set-point.
   const Eigen::Vector2d position_error = (target.position - state.position).head<2>();
-  const Eigen::Vector2d velocity_sp =
+  const Eigen::Vector2d wanted =
       ClampNorm(target.velocity.head<2>() + gains_.kp_pos_xy * position_error, max_speed);
+  if (!have_velocity_sp_) velocity_sp_ = state.velocity.head<2>();
+  have_velocity_sp_ = true;
+  velocity_sp_ += ClampNorm(wanted - velocity_sp_, gains_.max_accel_xy * dt);
+  const Eigen::Vector2d velocity_sp = velocity_sp_;
 
   // Inner loop: velocity -> acceleration -> tilt in the body frame.
   const Eigen::Vector2d velocity_error = velocity_sp - state.velocity.head<2>();

@@ -218,6 +218,7 @@ MissionSpec ParseMissionSpec(const std::string& yaml_text, const Arena& arena) {
     f.Number("integral_limit", &g.integral_limit, 0.0);
     f.Number("drag_ff", &g.drag_ff, 0.0);
     f.Positive("max_speed_xy", &g.max_speed_xy);
+    f.Positive("max_accel_xy", &g.max_accel_xy);
     f.Positive("kp_z", &g.kp_z);
     f.Positive("max_speed_z", &g.max_speed_z);
     f.Positive("kp_yaw", &g.kp_yaw);

@@ -11,6 +11,7 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 constexpr double kResendPeriod = 1.0;   // s: take-off / land are re-sent until the drone reacts
 constexpr double kLandTimeout = 15.0;   // s: a landing the drone never confirms ends the mission
 constexpr double kOffAxisMargin = 0.5;  // m: before the facade by this much, an off-axis drone turns back
+constexpr double kMaxBearing = 50.0 * kDegToRad;  // rad: yaw limit when facing an entry: the facade stays in view
 
 std::string Fmt(const char* format, double a, double b = 0.0) {
   char text[160];
@@ -72,6 +73,7 @@ void StateMachine::Enter(MissionState state, double t) {
   waiting_logged_ = false;
   command_sent_ = false;
   hold_set_ = false;
+  sweep_logged_ = false;
   cross_started_ = false;
   controller_.Reset();
 }
@@ -178,16 +180,39 @@ Output StateMachine::StepTakeOff(const Observation& obs) {
 
 Output StateMachine::StepFindFacade(const Observation& obs) {
   const Behaviour& b = spec_.behaviours[behaviour_index_];
+  const Safety& s = spec_.safety;
   const bool running = obs.health == FilterHealth::kRunning && obs.have_estimate;
-  if (LandmarkSeen(obs) && running) {
-    Decide(obs.t, "facade in view and the estimate running");
-    ChooseEntry(obs);
-    NextBehaviour(obs.t);
-    return {};
-  }
   if (obs.t - t_state_ > b.timeout_s) {
     Fail(obs.t, "facade_not_found", Fmt("no landmark in view (or no estimate) after %.0f s: landing", b.timeout_s), false);
     return {};
+  }
+  if (running && LandmarkSeen(obs)) {
+    if (EntrySeen(obs, spec_.preferred_entry)) {
+      Decide(obs.t, "facade in view and the estimate running");
+      ChooseEntry(obs);
+      NextBehaviour(obs.t);
+      return {};
+    }
+    // The preferred entry is not in view, but the pose is known: turn to where it must be before
+    // falling back to the other.
+    target_ = Target{};
+    target_.position = obs.estimate.position;
+    target_.yaw = BearingTo(obs, spec_.preferred_entry);
+    if (!waiting_logged_) {
+      waiting_logged_ = true;
+      Decide(obs.t, "the preferred " + spec_.preferred_entry + " is not in view: turning towards it");
+    }
+    if (std::abs(WrapAngle(obs.estimate.yaw - target_.yaw)) < s.align_yaw_tolerance_deg * kDegToRad) {
+      if (t_ready_since_ == kNever) t_ready_since_ = obs.t;
+      if (obs.t - t_ready_since_ >= s.settle_s) {
+        ChooseEntry(obs);
+        NextBehaviour(obs.t);
+        return {};
+      }
+    } else {
+      t_ready_since_ = kNever;
+    }
+    return Fly(obs);
   }
   if (running) {
     // The yaw is known: face the facade where it must be, holding position.
@@ -200,12 +225,18 @@ Output StateMachine::StepFindFacade(const Observation& obs) {
     return Fly(obs);
   }
   Output out;
-  if (!LandmarkSeen(obs) && obs.t - t_state_ > spec_.safety.landmark_lost_s) {
-    if (!waiting_logged_) Decide(obs.t, "nothing in view: sweeping the yaw");
-    waiting_logged_ = true;
-    out.cmd.yaw_rate = spec_.safety.search_yaw_rate;
+  if (!LandmarkSeen(obs) && obs.t - t_state_ > s.landmark_lost_s) {
+    if (!sweep_logged_) Decide(obs.t, "nothing in view: sweeping the yaw");
+    sweep_logged_ = true;
+    out.cmd.yaw_rate = s.search_yaw_rate;
   }
   return out;
+}
+
+// World yaw that points the camera at the entry's opening, within kMaxBearing of facing the facade.
+double StateMachine::BearingTo(const Observation& obs, const std::string& entry) const {
+  const Eigen::Vector3d d = NamedPoint(arena_, entry) - obs.estimate.position;
+  return std::clamp(std::atan2(d.y(), d.x()), -kMaxBearing, kMaxBearing);
 }
 
 Output StateMachine::StepGoTo(const Observation& obs) {
@@ -253,7 +284,8 @@ Output StateMachine::StepAlign(const Observation& obs) {
   const Eigen::Vector3d centre = NamedPoint(arena_, entry_);
   target_ = Target{};
   target_.position = centre + Arena::FacadeNormal() * AlignDistance(b, entry_);
-  target_.yaw = 0.0;
+  // Facing the entry on the way keeps it in view; at the alignment point that is facing the facade.
+  target_.yaw = BearingTo(obs, entry_);
   target_.max_speed_xy = b.speed;
 
   const bool in_place = (obs.estimate.position - target_.position).norm() < b.tolerance &&

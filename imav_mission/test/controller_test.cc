@@ -61,6 +61,21 @@ TEST(Controller, StepIsReachedWithinTheTimeTheSpeedLimitAllows) {
   EXPECT_NEAR(drone.position.x(), 4.0, 0.1);
 }
 
+TEST(Controller, VelocitySetPointRampsAtTheAccelerationLimit) {
+  // From rest towards a far target, the speed may grow no faster than max_accel_xy (plus the small
+  // lag of the tilt), so a start is gentle.
+  const ControllerGains gains;
+  DroneModel drone;
+  PositionController controller(gains, drone.limits);
+  Target target;
+  target.position = Eigen::Vector3d(10.0, 0.0, 1.0);
+  for (int i = 1; i <= 30; ++i) {
+    drone.Advance(controller.Update(drone.state(), target, kDt), kDt);
+    EXPECT_LE(drone.velocity.x(), gains.max_accel_xy * i * kDt + 0.02) << i;
+  }
+  EXPECT_GT(drone.velocity.x(), 0.5 * gains.max_accel_xy * 1.0);  // but it does accelerate
+}
+
 TEST(Controller, CommandsAreInTheBodyFrame) {
   // Facing +y (yaw 90 deg), a target at +x world lies to the drone's right: negative "left".
   PositionController controller(ControllerGains{}, DroneLimits{});
@@ -70,14 +85,14 @@ TEST(Controller, CommandsAreInTheBodyFrame) {
   target.position = Eigen::Vector3d(1.0, 0.0, 0.0);
   target.yaw = kPi / 2;
   const Command cmd = controller.Update(state, target, kDt);
-  EXPECT_LT(cmd.left, -0.1);
+  EXPECT_LT(cmd.left, -0.01);
   EXPECT_NEAR(cmd.forward, 0.0, 1e-9);
   // Facing +x, the same target is straight ahead.
   PositionController ahead(ControllerGains{}, DroneLimits{});
   target.yaw = 0.0;
   state.yaw = 0.0;
   const Command fwd = ahead.Update(state, target, kDt);
-  EXPECT_GT(fwd.forward, 0.1);
+  EXPECT_GT(fwd.forward, 0.01);
   EXPECT_NEAR(fwd.left, 0.0, 1e-9);
 }
 

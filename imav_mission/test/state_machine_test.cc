@@ -158,6 +158,20 @@ TEST(StateMachine, FallsBackToTheOtherEntryWhenThePreferredIsNotSeen) {
   EXPECT_TRUE(said);
 }
 
+TEST(StateMachine, TurnsTowardsThePreferredEntryBeforeFallingBack) {
+  World w;
+  w.drone.position = Eigen::Vector3d(4.0, 3.0, 0.0);  // facing +x, the window is 37 deg right: out of view
+  StateMachine mission(w.spec, w.arena, w.drone.limits);
+  w.Run(&mission, 1.0 / 30.0);
+  ASSERT_FALSE(w.Sees(w.arena.window));
+  w.Run(&mission, 200.0);
+  EXPECT_EQ(mission.entry(), "window");
+  EXPECT_EQ(mission.reason(), "completed");
+  bool turned = false;
+  for (const Decision& d : mission.decisions()) turned |= d.text.find("turning towards it") != std::string::npos;
+  EXPECT_TRUE(turned);
+}
+
 TEST(StateMachine, LandmarksLostBeforeTheEntryHoldsAndResumes) {
   World w;
   StateMachine mission(w.spec, w.arena, w.drone.limits);

@@ -1,7 +1,8 @@
 // Position controller: the pose estimate and a target in, AR.Drone cmd_vel fractions out.
 //
 // Cascade (world frame, ENU): position error -> velocity set-point (P, plus the target's
-// feed-forward velocity, saturated) -> horizontal acceleration (PI on the velocity error, plus a
+// feed-forward velocity, saturated, its rate of change limited so the drone accelerates gently: an
+// abrupt full tilt blurs the camera's view and outruns the estimator) -> horizontal acceleration (PI on the velocity error, plus a
 // drag feed-forward, conditional-integration anti-windup) -> tilt, rotated by the yaw into the
 // body frame. Vertical: P on altitude -> vertical speed; yaw: P on the wrapped yaw error -> yaw
 // rate. Each command is then a fraction of the drone's limit, as the real driver takes it:
@@ -21,6 +22,7 @@ struct ControllerGains {
   double integral_limit = 0.5;   // m/s^2: the most acceleration the integral may hold
   double drag_ff = 1.0;          // 1/s: acceleration that sustains a velocity against drag
   double max_speed_xy = 0.8;     // m/s: horizontal speed set-point limit
+  double max_accel_xy = 0.6;     // m/s^2: how fast the horizontal velocity set-point may change
   double kp_z = 1.2;             // 1/s: altitude error -> vertical speed
   double max_speed_z = 0.5;      // m/s
   double kp_yaw = 1.5;           // 1/s: yaw error -> yaw rate
@@ -70,6 +72,8 @@ class PositionController {
   ControllerGains gains_;
   DroneLimits limits_;
   Eigen::Vector2d integral_ = Eigen::Vector2d::Zero();  // m/s^2, world x/y
+  Eigen::Vector2d velocity_sp_ = Eigen::Vector2d::Zero();  // m/s, world x/y, the last set-point
+  bool have_velocity_sp_ = false;  // false after Reset: start from the measured velocity
 };
 
 // Checks gains and limits; returns an empty string or what is wrong.

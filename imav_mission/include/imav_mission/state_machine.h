@@ -81,6 +81,7 @@ class StateMachine {
   bool LandmarkSeen(const Observation& obs) const;
   bool EntrySeen(const Observation& obs, const std::string& id) const;
   double Clearance(const std::string& id) const;
+  double BearingTo(const Observation& obs, const std::string& entry) const;
   void ChooseEntry(const Observation& obs);
   Output Fly(const Observation& obs);  // the controller towards target_
   Output StepTakeOff(const Observation& obs);
@@ -102,6 +103,7 @@ class StateMachine {
   double t_sent_ = 0.0;                 // take-off / land last sent
   bool command_sent_ = false;           // take-off / land sent in this state
   bool hold_set_ = false;               // find_facade: the hold point is set
+  bool sweep_logged_ = false;           // find_facade: "sweeping" said once
   bool cross_started_ = false;
   double t_ready_since_ = kNever;       // align: conditions all met since
   bool waiting_logged_ = false;         // align: "waiting for the estimate" said once
