@@ -183,6 +183,21 @@ TEST_F(RenderSceneTest, ExposureScalesTheImageAndSaturates) {
   }
 }
 
+TEST_F(RenderSceneTest, OddPosesStillRender) {
+  // Straight up, straight down, inside a wall, through the window, far away, upside down.
+  const std::vector<Eigen::Isometry3d> poses = {
+      test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0, -90.0), test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0, 90.0),
+      test::OpticalInWorld(m_, 9.85, 0.0, 1.0, 0.0),        test::OpticalInWorld(m_, 12.0, -1.5, 1.5, 180.0),
+      test::OpticalInWorld(m_, -80.0, 5.0, 3.0, 10.0),      test::OpticalInWorld(m_, 2.0, 0.0, 1.0, 0.0, 0.0, 180.0)};
+  for (const Eigen::Isometry3d& pose : poses) {
+    const Image image = Render(pose, test::NoiseFree());
+    EXPECT_EQ(image.rgb.size(), size_t(640 * 360 * 3));
+  }
+  // Looking straight up from the ground: nothing but sky.
+  const Image up = Render(poses[0], test::NoiseFree());
+  EXPECT_NEAR(up.At(320, 180)[2], 255 * m_.arena.sky_colour.z(), 1.0);
+}
+
 TEST_F(RenderSceneTest, RefusesBadInputs) {
   const Eigen::Isometry3d pose = test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0);
   std::vector<uint8_t> rgb;
