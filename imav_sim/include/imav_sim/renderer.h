@@ -49,7 +49,7 @@ class Renderer {
 // Pixels are 255 x linear radiance (albedo x (ambient + sun x cosine) x exposure; no gamma). The
 // door and window frames have exactly anti-aliased edges (corners within 0.2 px of
 // CameraModel::Project); other edges are not anti-aliased. Set GALLIUM_DRIVER=llvmpipe (the
-// default it sets when unset) for reproducible pixels. Not thread-safe: one thread per instance.
+// default it sets when unset) for reproducible pixels. An instance is not for concurrent use.
 std::unique_ptr<Renderer> MakeOsMesaRenderer(const Arena& arena, const CameraModel& camera, std::string* error);
 
 }  // namespace imav::sim
