@@ -20,7 +20,7 @@ catkin_package(
 
 # The ROS-free core: every PnP method behind one interface, refinement, covariance.
 add_library(imav_pnp
-  src/covariance.cc src/kabsch.cc src/pnp.cc src/polynomial.cc src/prepared_problem.cc src/projection.cc
+  src/covariance.cc src/kabsch.cc src/pnp.cc src/polynomial.cc src/prepared_problem.cc
   src/refine.cc src/so3.cc src/world_pose.cc
   src/solvers/epnp.cc src/solvers/ippe.cc src/solvers/iterative.cc src/solvers/opencv_glue.cc
   src/solvers/refined.cc src/solvers/rpnp.cc src/solvers/sqpnp.cc)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace imav::pnp {
@@ -12,12 +13,6 @@ Polynomial::Polynomial(std::initializer_list<double> coefficients) {
   }
   std::copy(coefficients.begin(), coefficients.end(), c.begin());
   degree = static_cast<int>(coefficients.size()) - 1;
-}
-
-double Polynomial::operator()(double x) const {
-  double v = c[degree];
-  for (int k = degree - 1; k >= 0; --k) v = v * x + c[k];
-  return v;
 }
 
 Polynomial Polynomial::Derivative() const {
@@ -62,10 +57,20 @@ Polynomial Trimmed(const Polynomial& p) {
   return q;
 }
 
-// The root of p in [a, b], where p(a) and p(b) differ in sign and p is monotonic: Newton while it
-// stays inside the shrinking bracket, the Illinois variant of regula falsi when it does not.
-double Bracketed(const Polynomial& p, const Polynomial& dp, double a, double b) {
-  double fa = p(a), fb = p(b);
+// Roots found so far, ascending; fixed capacity (a degree-8 polynomial has at most 8).
+struct RootList {
+  std::array<double, Polynomial::kMaxDegree> x;
+  int n = 0;
+  void Add(double r) {
+    if (n > 0 && std::abs(r - x[n - 1]) <= 1e-12 * std::max(1.0, std::abs(r))) return;  // found twice
+    if (n < static_cast<int>(x.size())) x[n++] = r;
+  }
+};
+
+// The root of p in [a, b], where fa = p(a) and fb = p(b) differ in sign and p is monotonic:
+// Newton while it stays inside the shrinking bracket, the Illinois variant of regula falsi when it
+// does not.
+double Bracketed(const Polynomial& p, const Polynomial& dp, double a, double b, double fa, double fb) {
   int last_side = 0;
   double x = a - fa * (b - a) / (fb - fa);
   if (!(x > a && x < b)) x = 0.5 * (a + b);
@@ -97,48 +102,47 @@ double Bracketed(const Polynomial& p, const Polynomial& dp, double a, double b) 
   return x;
 }
 
-void RootsIn(const Polynomial& p, double lo, double hi, std::vector<double>* roots) {
-  if (p.degree == 0) return;
+// The real roots of p in [lo, hi], ascending: p is monotonic between consecutive roots of p'.
+RootList RootsIn(const Polynomial& p, double lo, double hi) {
+  RootList roots;
+  if (p.degree == 0) return roots;
   if (p.degree == 1) {
     const double r = -p.c[0] / p.c[1];
-    if (r >= lo && r <= hi) roots->push_back(r);
-    return;
+    if (r >= lo && r <= hi) roots.Add(r);
+    return roots;
   }
   const Polynomial dp = p.Derivative();
-  std::vector<double> critical;
-  RootsIn(Trimmed(dp), lo, hi, &critical);
-  std::vector<double> knots;
-  knots.push_back(lo);
-  knots.insert(knots.end(), critical.begin(), critical.end());
-  knots.push_back(hi);
+  const RootList critical = RootsIn(Trimmed(dp), lo, hi);
   double scale = 0.0;
   for (int k = 0; k <= p.degree; ++k) scale = std::max(scale, std::abs(p.c[k]));
-  for (size_t i = 0; i + 1 < knots.size(); ++i) {
-    const double a = knots[i], b = knots[i + 1];
-    const double fa = p(a), fb = p(b);
+  double a = lo, fa = p(lo);
+  for (int i = 0; i <= critical.n; ++i) {
+    const double b = i < critical.n ? critical.x[i] : hi;
+    const double fb = p(b);
     if (fa == 0.0) {
-      roots->push_back(a);
-    } else if ((fa < 0.0) != (fb < 0.0) && fb != 0.0) {
-      roots->push_back(Bracketed(p, dp, a, b));
+      roots.Add(a);
+    } else if (fb != 0.0 && (fa < 0.0) != (fb < 0.0)) {
+      roots.Add(Bracketed(p, dp, a, b, fa, fb));
+    } else if (i < critical.n &&
+               std::abs(fb) <= 1e-13 * scale * std::max(1.0, std::pow(std::abs(b), p.degree))) {
+      roots.Add(b);  // a double root touches zero at a critical point without a sign change
     }
+    a = b;
+    fa = fb;
   }
-  if (p(hi) == 0.0) roots->push_back(hi);
-  // A double root touches zero at a critical point without a sign change.
-  for (double x : critical) {
-    if (std::abs(p(x)) <= 1e-13 * scale * std::max(1.0, std::pow(std::abs(x), p.degree))) roots->push_back(x);
-  }
-  std::sort(roots->begin(), roots->end());
-  roots->erase(std::unique(roots->begin(), roots->end(),
-                           [](double x, double y) { return std::abs(x - y) <= 1e-12 * std::max(1.0, std::abs(x)); }),
-               roots->end());
+  if (fa == 0.0) roots.Add(hi);
+  return roots;
 }
 
 }  // namespace
 
 std::vector<double> RealRoots(const Polynomial& p) {
+  return RealRoots(p, -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+}
+
+std::vector<double> RealRoots(const Polynomial& p, double lo, double hi) {
   const Polynomial q = Trimmed(p);
-  std::vector<double> roots;
-  if (q.degree == 0) return roots;
+  if (q.degree == 0) return {};
   // Fujiwara's bound: every root has |x| <= 2 max_k |c_{n-k} / c_n|^(1/k) (tighter than Cauchy's,
   // so fewer bisections in the outer intervals).
   double bound = 0.0;
@@ -147,8 +151,11 @@ std::vector<double> RealRoots(const Polynomial& p) {
     bound = std::max(bound, std::pow(k == q.degree ? 0.5 * ratio : ratio, 1.0 / k));
   }
   bound = 2.0 * bound * (1.0 + 1e-12) + 1e-300;
-  RootsIn(q, -bound, bound, &roots);
-  return roots;
+  lo = std::max(lo, -bound);
+  hi = std::min(hi, bound);
+  if (!(lo <= hi)) return {};
+  const RootList roots = RootsIn(q, lo, hi);
+  return std::vector<double>(roots.x.begin(), roots.x.begin() + roots.n);
 }
 
 }  // namespace imav::pnp

@@ -89,7 +89,7 @@ RefineResult RefinePose(const PreparedProblem& p, const Pose& start_local, int m
   for (out.iterations = 0; out.iterations < max_iterations; ++out.iterations) {
     Matrix6d A = H;
     A.diagonal() *= 1.0 + lambda;
-    const Eigen::Matrix<double, 6, 1> step = -A.ldlt().solve(g);
+    const Eigen::Matrix<double, 6, 1> step = -A.llt().solve(g);  // A is positive definite
     if (!step.allFinite()) break;
     Pose trial;
     trial.R = Exp(step.head<3>()) * out.pose.R;

@@ -56,6 +56,16 @@ TEST(Polynomial, ComplexPairsGiveNoRootsAndDoubleRootsOneRoot) {
   EXPECT_TRUE(RealRoots(Polynomial{0.0, 0.0}).empty());
 }
 
+TEST(Polynomial, RootsInAnIntervalAreThoseOfTheWholeLineInside) {
+  const Polynomial p = FromRoots({-3.0, -1.0, 0.5, 2.0, 4.0}, 1.5);
+  const auto r = RealRoots(p, -1.0, 3.0);
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_NEAR(r[0], -1.0, 1e-12);
+  EXPECT_NEAR(r[1], 0.5, 1e-12);
+  EXPECT_NEAR(r[2], 2.0, 1e-12);
+  EXPECT_TRUE(RealRoots(p, 5.0, 9.0).empty());
+}
+
 TEST(Polynomial, VanishingLeadingCoefficientLowersTheDegree) {
   Polynomial p{-2.0, 1.0, 0.0, 1e-300};  // effectively x - 2
   const auto r = RealRoots(p);

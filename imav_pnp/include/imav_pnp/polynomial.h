@@ -15,7 +15,12 @@ struct Polynomial {
   Polynomial() = default;
   Polynomial(std::initializer_list<double> coefficients);  // lowest power first
 
-  double operator()(double x) const;
+  // Horner; inline because root polishing calls it hundreds of times per RPnP solve.
+  double operator()(double x) const {
+    double v = c[degree];
+    for (int k = degree - 1; k >= 0; --k) v = v * x + c[k];
+    return v;
+  }
   Polynomial Derivative() const;
 };
 
@@ -29,5 +34,7 @@ Polynomial operator*(double s, const Polynomial& a);
 // arithmetic and no eigen-decomposition is needed. Leading coefficients below 1e-14 of the
 // largest are dropped; the zero polynomial has no roots by convention.
 std::vector<double> RealRoots(const Polynomial& p);
+// The same, only those in [lo, hi] (cheaper: intervals outside are never searched).
+std::vector<double> RealRoots(const Polynomial& p, double lo, double hi);
 
 }  // namespace imav::pnp

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "imav_pnp/kabsch.h"
@@ -96,7 +97,7 @@ int SolveRpnp(const PreparedProblem& p, const PnpOptions&, std::vector<Pose>* po
   }
   const Polynomial d2F = dF.Derivative();
   std::vector<double> roots;
-  for (double t : RealRoots(dF)) {
+  for (double t : RealRoots(dF, -c12, std::numeric_limits<double>::infinity())) {  // r = c12 + t >= 0
     if (c12 + t > 0.0 && d2F(t) >= 0.0) roots.push_back(t);
   }
   if (roots.empty()) {
