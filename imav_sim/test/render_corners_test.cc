@@ -2,6 +2,8 @@
 // CameraModel::Project (with distortion) puts the arena's outer corners, within 0.5 px.
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include "render_corner_measure.h"
 #include "render_test_util.h"
 
@@ -71,7 +73,8 @@ TEST(RenderCornersTest, MeasuredCornersMatchTheProjectedArenaWithinHalfAPixel) {
                             << projected.transpose();
       }
       ++frames_checked;
-      (distance < 5.0 ? near_frames : far_frames) += distance > 11.0 || distance < 5.0;
+      near_frames += distance < 5.0;
+      far_frames += distance > 11.0;
     }
     EXPECT_GE(in_view, 1) << "pose (" << b.x << ", " << b.y << ") shows no whole frame: fix the test's poses";
   }

@@ -2,8 +2,6 @@
 // bad inputs.
 #include <gtest/gtest.h>
 
-#include <numeric>
-
 #include "imav_sim/renderer.h"
 #include "render_test_util.h"
 

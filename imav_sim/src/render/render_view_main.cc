@@ -9,7 +9,6 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
