@@ -41,7 +41,8 @@ void FindColourCandidates(const cv::Mat& mask, const cv::Mat& opponent, const De
   const double s2 = static_cast<double>(options.coarse_scale * options.coarse_scale);
   const int margin = std::max(1, static_cast<int>(std::ceil(options.border_margin_px / options.coarse_scale)));
   // The paper's area filter first, then the (costlier) structure test on the largest blobs.
-  std::vector<std::pair<double, size_t>> by_area;
+  auto& by_area = ws->by_area;
+  by_area.clear();
   for (size_t i = 0; i < ws->contours.size(); ++i) {
     const double area = cv::contourArea(ws->contours[i]) * s2;
     if (area >= options.min_blob_area_px) by_area.emplace_back(area, i);

@@ -77,14 +77,15 @@ bool IsPlausibleRectangle(const Quad& q, const DetectorOptions& options) {
 }
 
 double QuadIou(const Quad& a, const Quad& b) {
-  std::vector<cv::Point2f> pa, pb, inter;
+  cv::Point2f pa[4], pb[4];
   for (int i = 0; i < 4; ++i) {
-    pa.emplace_back(static_cast<float>(a[i].x), static_cast<float>(a[i].y));
-    pb.emplace_back(static_cast<float>(b[i].x), static_cast<float>(b[i].y));
+    pa[i] = cv::Point2f(static_cast<float>(a[i].x), static_cast<float>(a[i].y));
+    pb[i] = cv::Point2f(static_cast<float>(b[i].x), static_cast<float>(b[i].y));
   }
-  const double area_a = std::abs(QuadArea(a)), area_b = std::abs(QuadArea(b));
-  const double overlap = cv::intersectConvexConvex(pa, pb, inter, true);
-  const double uni = area_a + area_b - overlap;
+  // Headers on stack arrays, only the area asked for: no allocation.
+  const double overlap = cv::intersectConvexConvex(cv::Mat(4, 1, CV_32FC2, pa), cv::Mat(4, 1, CV_32FC2, pb),
+                                                   cv::noArray(), true);
+  const double uni = std::abs(QuadArea(a)) + std::abs(QuadArea(b)) - overlap;
   return uni > 0.0 && overlap > 0.0 ? overlap / uni : 0.0;
 }
 

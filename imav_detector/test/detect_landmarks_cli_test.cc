@@ -36,24 +36,26 @@ TEST(DetectLandmarksCli, OneLinePerImageAndBadImagesDoNotStopTheRun) {
   test::SceneRenderer scenes;
   std::vector<uint8_t> pixels = scenes.Render({8.0, 0.25, 1.5, 0.0, 0.0}, sim::RenderSettings(), 5);
   const cv::Mat rgb(scenes.camera().height, scenes.camera().width, CV_8UC3, pixels.data());
-  cv::Mat bgr, bgr16, grey, small;
+  cv::Mat bgr, bgra, bgr16, grey, small;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  cv::cvtColor(rgb, bgra, cv::COLOR_RGB2BGRA);
   bgr.convertTo(bgr16, CV_16UC3, 257.0);
   cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
   cv::resize(bgr, small, cv::Size(320, 180));
   const std::string dir = ::testing::TempDir();
-  const std::string good = dir + "/facade.png", deep = dir + "/facade16.png", mono = dir + "/grey.png",
+  const std::string good = dir + "/facade.png", alpha = dir + "/facade_alpha.png", deep = dir + "/facade16.png", mono = dir + "/grey.png",
                     one = dir + "/one.png", half = dir + "/small.png", text = dir + "/not_an_image.png",
                     missing = dir + "/missing.png";
-  ASSERT_TRUE(cv::imwrite(good, bgr) && cv::imwrite(deep, bgr16) && cv::imwrite(mono, grey) &&
+  ASSERT_TRUE(cv::imwrite(good, bgr) && cv::imwrite(alpha, bgra) && cv::imwrite(deep, bgr16) && cv::imwrite(mono, grey) &&
               cv::imwrite(one, cv::Mat(1, 1, CV_8UC3, cv::Scalar(0, 0, 200))) && cv::imwrite(half, small));
   std::ofstream(text) << "this is not a PNG\n";
   std::remove(missing.c_str());
 
-  const ToolRun run = RunTool(good + " " + mono + " " + deep + " " + missing + " " + text + " " + one + " " + half);
+  const ToolRun run =
+      RunTool(good + " " + mono + " " + deep + " " + missing + " " + text + " " + one + " " + half + " " + alpha);
   EXPECT_EQ(run.status, 0);
-  ASSERT_EQ(run.lines.size(), 7u);
-  const std::vector<std::string> order = {good, mono, deep, missing, text, one, half};
+  ASSERT_EQ(run.lines.size(), 8u);
+  const std::vector<std::string> order = {good, mono, deep, missing, text, one, half, alpha};
   for (size_t i = 0; i < order.size(); ++i) EXPECT_EQ(run.lines[i]["image"], order[i]);
 
   // The library on the same pixels: the tool must report exactly its corners.
@@ -62,7 +64,7 @@ TEST(DetectLandmarksCli, OneLinePerImageAndBadImagesDoNotStopTheRun) {
   std::string error;
   ASSERT_TRUE(detector.Detect(rgb, &expected, &error));
   ASSERT_EQ(expected.size(), 2u);
-  for (const size_t i : {size_t{0}, size_t{2}}) {
+  for (const size_t i : {size_t{0}, size_t{2}, size_t{7}}) {  // 8-bit, 16-bit, with alpha
     const auto& line = run.lines[i];
     ASSERT_EQ(line["ok"], true) << line.dump();
     EXPECT_GT(line["time_ms"].get<double>(), 0.0);

@@ -118,6 +118,44 @@ TEST_F(RenderedDetection, FindsFramesInViewWithSubpixelCornersAndRightIds) {
   RecordProperty("corner_rms_px", std::to_string(rms));
 }
 
+// With motion blur (the simulator stamps an image at mid-exposure) the corners are those of the
+// exposure's middle: a symmetric smear moves the edges' half-way crossings by nothing.
+TEST_F(RenderedDetection, MotionBlurredFramesGiveMidExposureCorners) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int corners = 0, wanted = 0, found = 0;
+  double squared = 0.0;
+  for (int i = 0; i < 30; ++i) {
+    const ViewPose mid = RandomPose(&rng, 4.0, 12.0);
+    // Up to 0.1 m sideways and 0.6 deg of yaw during the exposure (3 m/s, 30 deg/s over 33 ms).
+    const ViewPose half{0.0, 0.05 * u(rng), 0.02 * u(rng), 0.3 * u(rng), 0.2 * u(rng)};
+    const ViewPose start{mid.distance, mid.lateral - half.lateral, mid.height - half.height, mid.yaw_deg - half.yaw_deg,
+                         mid.pitch_deg - half.pitch_deg};
+    const ViewPose end{mid.distance, mid.lateral + half.lateral, mid.height + half.height, mid.yaw_deg + half.yaw_deg,
+                       mid.pitch_deg + half.pitch_deg};
+    sim::RenderSettings s = RandomLighting(&rng);
+    s.motion_blur_samples = 8;
+    if (!detector_) detector_ = std::make_unique<LandmarkDetector>(DetectorOptions(), scenes_->camera());
+    std::vector<uint8_t> pixels = scenes_->RenderMoving(start, end, s, 3000 + i);
+    const cv::Mat rgb(scenes_->camera().height, scenes_->camera().width, CV_8UC3, pixels.data());
+    std::vector<FrameDetection> out;
+    std::string error;
+    ASSERT_TRUE(detector_->Detect(rgb, &out, &error)) << error;
+    for (const TruthFrame& t : scenes_->Truth(mid, kRecallMargin)) {
+      if (!t.fully_in_view || t.height_px < 40.0) continue;
+      ++wanted;
+      for (const FrameDetection& d : out) {
+        if (d.id != t.id) continue;
+        ++found;
+        for (int k = 0; k < 4; ++k) squared += (d.corners_raw[k] - t.corners[k]).squaredNorm(), ++corners;
+      }
+    }
+  }
+  ASSERT_GT(wanted, 30);
+  EXPECT_GE(found, 0.95 * wanted) << found << " of " << wanted;
+  EXPECT_LE(std::sqrt(squared / std::max(1, corners)), 0.5);
+}
+
 // The coarse search's binning is a speed knob, not an accuracy one: refinement is at full resolution.
 TEST_F(RenderedDetection, EveryCoarseScaleFindsTheSameCorners) {
   const ViewPose pose{9.0, 0.5, 1.5, 4.0, 1.0};

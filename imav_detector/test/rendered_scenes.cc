@@ -53,10 +53,16 @@ std::vector<TruthFrame> SceneRenderer::Truth(const ViewPose& pose, double margin
 }
 
 std::vector<uint8_t> SceneRenderer::Render(const ViewPose& pose, const sim::RenderSettings& settings, uint64_t seed) {
+  return RenderMoving(pose, pose, settings, seed);
+}
+
+std::vector<uint8_t> SceneRenderer::RenderMoving(const ViewPose& start, const ViewPose& end,
+                                                 const sim::RenderSettings& settings, uint64_t seed) {
   std::vector<uint8_t> rgb;
   std::string error;
-  const Eigen::Isometry3d optical = OpticalInWorld(pose);
-  if (!renderer_->Render(optical, optical, settings, seed, &rgb, &error)) throw std::runtime_error("render: " + error);
+  if (!renderer_->Render(OpticalInWorld(end), OpticalInWorld(start), settings, seed, &rgb, &error)) {
+    throw std::runtime_error("render: " + error);
+  }
   return rgb;
 }
 

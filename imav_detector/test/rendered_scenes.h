@@ -41,6 +41,10 @@ class SceneRenderer {
   std::vector<TruthFrame> Truth(const ViewPose& pose, double margin) const;
   // rgb8, rows top-down; throws std::runtime_error when rendering fails.
   std::vector<uint8_t> Render(const ViewPose& pose, const sim::RenderSettings& settings, uint64_t seed);
+  // The same with motion blur: the camera moves from `start` to `end` over the exposure
+  // (settings.motion_blur_samples sub-frames).
+  std::vector<uint8_t> RenderMoving(const ViewPose& start, const ViewPose& end, const sim::RenderSettings& settings,
+                                    uint64_t seed);
 
  private:
   Arena arena_;

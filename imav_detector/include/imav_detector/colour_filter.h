@@ -23,6 +23,7 @@ struct ColourCandidate {
 struct ColourWorkspace {
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Point> hull, poly;
+  std::vector<std::pair<double, size_t>> by_area;  // (area, contour index)
 };
 
 // Candidates of one colour, largest first, at most `max_candidates`. A blob touching the image
