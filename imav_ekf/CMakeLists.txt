@@ -53,4 +53,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(ekf_nodelet_rostest test/ekf_nodelet.test test/ekf_nodelet_rostest.cc)
   target_link_libraries(ekf_nodelet_rostest imav_ekf_ros)
   imav_strict(ekf_nodelet_rostest)
+
+  # On the real pipeline (simulator, detector, PnP as nodelets): a hover-and-move flight.
+  add_rostest_gtest(ekf_pipeline_rostest test/ekf_pipeline.test test/ekf_pipeline_rostest.cc)
+  target_link_libraries(ekf_pipeline_rostest ${catkin_LIBRARIES})
+  target_include_directories(ekf_pipeline_rostest PRIVATE ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+  add_dependencies(ekf_pipeline_rostest ${catkin_EXPORTED_TARGETS})
+  imav_strict(ekf_pipeline_rostest)
 endif()

@@ -18,6 +18,10 @@
   <depend>eigen</depend>
   <build_depend>libbenchmark-dev</build_depend>
   <test_depend>rostest</test_depend>
+  <!-- the pipeline rostest runs them as nodelets -->
+  <test_depend>imav_sim</test_depend>
+  <test_depend>imav_detector</test_depend>
+  <test_depend>imav_pnp</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelets.xml"/>
   </export>
