@@ -37,6 +37,15 @@ std::string ValidateConfig(const SimulatorConfig& c) {
   for (double r : {c.camera_rate, c.ground_truth_rate, c.imu.rate, c.sonar.rate, c.navdata.rate}) {
     if (r > c.physics_rate) e << "sensor rate " << r << " Hz exceeds physics_rate " << c.physics_rate << " Hz; ";
   }
+  positive(c.firmware.yaw_rate_wn, "yaw_rate_wn");
+  positive(c.firmware.vz_wn, "vz_wn");
+  // The reference models are integrated in closed form for under- and critical damping only.
+  if (!(c.firmware.yaw_rate_zeta > 0 && c.firmware.yaw_rate_zeta <= 1)) e << "yaw_rate_zeta must be in (0, 1]; ";
+  if (!(c.firmware.vz_zeta > 0 && c.firmware.vz_zeta <= 1)) e << "vz_zeta must be in (0, 1]; ";
+  if (c.render.motion_blur_samples < 1) e << "motion_blur_samples must be >= 1; ";
+  if (!(c.render.exposure_time >= 0 && c.render.exposure_time < 1.0 / c.camera_rate)) {
+    e << "exposure_time must be >= 0 and shorter than the camera period; ";
+  }
   if (c.firmware.max_tilt >= M_PI / 3) e << "max_tilt must be below 60 deg; ";
   if (!(c.sonar.min_range >= 0 && c.sonar.max_range > c.sonar.min_range)) e << "sonar range limits are inverted; ";
   if (!(c.firmware.altitude_max > c.firmware.altitude_min)) e << "altitude_max must exceed altitude_min; ";
@@ -127,6 +136,7 @@ void Simulator::Step(PeriodOutput* out) {
   if (IsAirborne(firmware_.State())) battery_ = std::max(0.0, battery_ - config_.navdata.battery_drain * dt_);
   if (exposure_steps_ > 0) optical_history_[step_ % optical_history_.size()] = OpticalInWorld();
   SampleSensors(out);
+  camera_due_ = camera_schedule_.Due(step_);
 }
 
 void Simulator::HandleContacts(const std::vector<ContactBegin>& begun, FlightState before, PeriodOutput* out) {
@@ -174,10 +184,9 @@ void Simulator::SampleSensors(PeriodOutput* out) {
 
 void Simulator::RunPeriod(PeriodOutput* out) {
   out->Clear();
-  while (true) {
+  do {
     Step(out);
-    if (camera_schedule_.Due(step_)) break;
-  }
+  } while (!camera_due_);
   out->end = Now();
   if (out->end <= config_.camera_cut_time) CaptureFrame(out);
 }

@@ -130,11 +130,6 @@ bool ReadSettings(const ros::NodeHandle& pnh, NodeletSettings* s, std::string* l
   r.Get("motion_blur_samples", &g.motion_blur_samples);
   r.Get("exposure_time", &g.exposure_time);
   r.Get("distractors", &s->distractors);
-  if (g.motion_blur_samples < 1) e << "motion_blur_samples must be >= 1; ";
-  if (!(g.exposure_time >= 0)) e << "exposure_time must be >= 0; ";
-  if (!(f.yaw_rate_zeta > 0 && f.yaw_rate_zeta <= 1 && f.vz_zeta > 0 && f.vz_zeta <= 1)) {
-    e << "yaw_rate_zeta and vz_zeta must be in (0, 1]; ";
-  }
 
   e << ValidateConfig(c);
   *log = l.str();

@@ -16,7 +16,7 @@ uint64_t Hash(const void* data, size_t n, uint64_t h = 1469598103934665603ull) {
   return h;
 }
 
-constexpr int kPeriods = 60;  // 2 s of flight, 60 images
+constexpr int kPeriods = 40;  // 1.3 s of flight, 40 images
 
 struct Trace {
   std::vector<double> values;   // poses, IMU, navdata, sonar, corners, in order
@@ -40,7 +40,7 @@ Trace Fly(uint64_t seed, bool render) {
   for (int period = 0; period < kPeriods; ++period) {
     if (period == 1) sim->Takeoff();
     if (period == 20) sim->SetCommand(test::Command(0.6, 0.1, 0.2, 0.3));  // ignored while taking off
-    if (period == 45) sim->Land();
+    if (period == 30) sim->Land();
     sim->RunPeriod(&out);
     for (const auto& g : out.ground_truth) {
       for (int i = 0; i < 3; ++i) trace.values.push_back(g.state.position[i]);

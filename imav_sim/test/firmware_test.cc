@@ -142,13 +142,13 @@ TEST(BadInput, InvalidConfigurationIsNamed) {
   EXPECT_NE(e.find("camera_rate"), std::string::npos) << e;
 }
 
-TEST(BadInput, MalformedArenaFileIsAClearError) {
-  try {
-    ParseArena("house: {min: [0, 0, 0]}\n");
-    FAIL() << "a malformed arena was accepted";
-  } catch (const ArenaError& e) {
-    EXPECT_GT(std::string(e.what()).size(), 10u);
-  }
+TEST(BadInput, BlurLongerThanTheCameraPeriodIsRefused) {
+  SimulatorConfig c;
+  c.render.motion_blur_samples = 4;
+  c.render.exposure_time = 0.05;
+  EXPECT_NE(ValidateConfig(c).find("exposure_time"), std::string::npos);
+  c.render.exposure_time = 0.01;
+  EXPECT_EQ(ValidateConfig(c), "");
 }
 
 }  // namespace

@@ -118,5 +118,42 @@ TEST(Sensors, NavdataReportsBodyVelocityAndAttitudeInRep103) {
   EXPECT_LT(n.battery_percent, 100.0);
 }
 
+TEST(Camera, StampIsTheExposureMidTimeWithItsPose) {
+  SimulatorConfig c;
+  c.render.motion_blur_samples = 3;
+  c.render.exposure_time = 0.010;
+  auto sim = MakeSim(c);
+  ASSERT_TRUE(test::TakeOffAndHover(sim.get()));
+  sim->SetCommand(test::Command(0, 0, 0, 1.0));  // turning: the pose changes over the exposure
+  PeriodOutput out;
+  for (int i = 0; i < 10; ++i) sim->RunPeriod(&out);
+  ASSERT_TRUE(out.has_frame);
+  EXPECT_NEAR(out.frame.stamp, out.end - 0.005, 1e-12);
+  // The frame's pose is the one of 5 ms earlier: the yaw rate times 5 ms behind the current one.
+  const Eigen::Matrix3d now = sim->OpticalInWorld().linear(), then = out.frame.optical_in_world.linear();
+  const double yaw_rate = (sim->TrueState().orientation * sim->TrueState().angular_velocity).z();
+  const double angle = Eigen::AngleAxisd(then.transpose() * now).angle();
+  EXPECT_NEAR(angle, std::abs(yaw_rate) * 0.005, 0.1 * std::abs(yaw_rate) * 0.005);
+}
+
+TEST(Camera, CutStopsTheFramesButNotTheSensors) {
+  SimulatorConfig c;
+  c.camera_cut_time = 0.5;
+  auto sim = MakeSim(c);
+  PeriodOutput out;
+  int frames = 0, periods_after_cut = 0;
+  while (sim->Now() < 1.0 - 1e-9) {
+    sim->RunPeriod(&out);
+    frames += out.has_frame;
+    if (out.end > 0.5) {
+      ++periods_after_cut;
+      EXPECT_FALSE(out.has_frame);
+      EXPECT_FALSE(out.imu.empty());
+    }
+  }
+  EXPECT_EQ(frames, 15);
+  EXPECT_EQ(periods_after_cut, 15);
+}
+
 }  // namespace
 }  // namespace imav::sim

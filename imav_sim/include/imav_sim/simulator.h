@@ -99,7 +99,8 @@ class Simulator {
   RequestResult Land() { return firmware_.Land(); }
   RequestResult Reset();
 
-  // One physics step; samples that fell due are appended to `out` (the camera excepted).
+  // One physics step; samples that fell due are appended to `out` (the camera excepted: a camera
+  // instant passed in Step alone is skipped).
   void Step(PeriodOutput* out);
   // Steps up to and including the next camera instant; `out` is cleared first.
   void RunPeriod(PeriodOutput* out);
@@ -134,6 +135,7 @@ class Simulator {
   Navdata navdata_;
   RateSchedule imu_schedule_, sonar_schedule_, navdata_schedule_, gt_schedule_, camera_schedule_;
   int64_t step_ = 0;
+  bool camera_due_ = false;  // the last step was a camera instant
   uint32_t collisions_ = 0;
   double battery_ = 100.0;
   Eigen::Vector3d velocity_at_last_imu_ = Eigen::Vector3d::Zero();
