@@ -30,7 +30,7 @@
   <arg name="real_time_factor" default="1.0" doc="free running only: 1 = real time, 0 = as fast as possible"/>
   <!-- Recording -->
   <arg name="record" default="false" doc="record a rosbag of the stack's topics"/>
-  <arg name="bag" default="$(env PWD)/imav_mission.bag"/>
+  <arg name="bag" default="$(optenv PWD /tmp)/imav_mission.bag" doc="where record:=true writes the bag"/>
   <arg name="record_images" default="false" doc="also record the camera images (large)"/>
   <arg name="record_topics" default="/clock /tf /tf_static /cmd_vel /ardrone/takeoff /ardrone/land /ardrone/imu
     /ardrone/navdata /ardrone/sonar_height /ardrone/front/camera_info /ground_truth/state /ground_truth/corners
