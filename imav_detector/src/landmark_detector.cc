@@ -61,6 +61,8 @@ bool LandmarkDetector::DetectColour(const cv::Mat& rgb, Colour colour, FrameDete
       continue;
     }
     RefinedCorners r;
+    // Refined corners may move from the coarse ones by the coarse grid's reach (about a bin and a
+    // half, in undistorted pixels, where the lens stretches the image's rim), no farther.
     // An edge must step by a good part of the band's own level: sensor noise on the floor and in
     // the opening (beside the door's narrow bar ends) must not pass for one.
     const double contrast = std::max(options_.min_edge_contrast, options_.edge_contrast_ratio * c.band_level);
