@@ -17,7 +17,7 @@ def _grid(n_rows, title):
 
 
 def _save(fig, path):
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.45 / fig.get_size_inches()[1]))  # room for the title
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
