@@ -22,11 +22,25 @@ fi
 
 [ "${1:-}" = "--no-build" ] && exit 0
 
+configure() {
+  cmake -S "$IMAV_ROOT" -B "$IMAV_BUILD" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" \
+    -DCATKIN_DEVEL_PREFIX="$IMAV_BUILD/devel" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+    -DCATKIN_ENABLE_TESTING=ON >"$IMAV_BUILD/cmake.log" 2>&1 || { cat "$IMAV_BUILD/cmake.log" >&2; exit 1; }
+}
+build() {
+  make -C "$IMAV_BUILD" -j"$(nproc)" --no-print-directory >"$IMAV_BUILD/make.log" 2>&1 ||
+    { grep -E 'error|Error' -A3 "$IMAV_BUILD/make.log" | head -n 60 >&2; echo "setup: build failed (log: $IMAV_BUILD/make.log)" >&2; exit 1; }
+}
 mkdir -p "$IMAV_BUILD"
 touch "$IMAV_BUILD/CATKIN_IGNORE"  # the build tree sits inside the source space
-cmake -S "$IMAV_ROOT" -B "$IMAV_BUILD" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" \
-  -DCATKIN_DEVEL_PREFIX="$IMAV_BUILD/devel" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
-  -DCATKIN_ENABLE_TESTING=ON >"$IMAV_BUILD/cmake.log" 2>&1 || { cat "$IMAV_BUILD/cmake.log" >&2; exit 1; }
-make -C "$IMAV_BUILD" -j"$(nproc)" --no-print-directory >"$IMAV_BUILD/make.log" 2>&1 ||
-  { grep -E 'error|Error' -A3 "$IMAV_BUILD/make.log" | head -n 60 >&2; echo "setup: build failed (log: $IMAV_BUILD/make.log)" >&2; exit 1; }
+fresh=0
+[ -f "$IMAV_BUILD/CMakeCache.txt" ] || fresh=1
+configure
+build
+# On a fresh tree catkin caches the test environment before devel/'s Python path exists, so the
+# generated messages would be missing from Python tests: configure once more now that it does.
+if [ "$fresh" -eq 1 ]; then
+  configure
+  build
+fi
 echo "setup: workspace built in $IMAV_BUILD"
