@@ -242,8 +242,11 @@ class SimulatorNodelet : public nodelet::Nodelet {
       if (settings_.lockstep) {
         WaitForAck(ros::Time(out.end));
       } else if (settings_.real_time_factor > 0) {
-        std::this_thread::sleep_until(wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                       std::chrono::duration<double>(out.end / settings_.real_time_factor)));
+        // Pace: sim time end / rtf after the start, in wall time; shutdown interrupts the wait.
+        const auto due = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                          std::chrono::duration<double>(out.end / settings_.real_time_factor));
+        std::unique_lock<std::mutex> lock(ack_mutex_);
+        ack_cv_.wait_until(lock, due, [&] { return stop_.load(); });
       }
     }
   }
