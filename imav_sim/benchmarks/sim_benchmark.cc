@@ -38,13 +38,14 @@ std::unique_ptr<Simulator> Flying() {
   return sim;
 }
 
-// The rigid body alone: drag, thrust, torque, contact tests against floor and house, dWorldStep.
+// The rigid body alone, hovering in the open: drag, thrust, torque, contact tests against floor
+// and house, dWorldStep.
 void BM_PhysicsStep(benchmark::State& state) {
   Physics physics(TheWorld().arena, AirframeParams(), 1e-3);
   physics.SetPose({4.0, 0.0, 1.0}, Eigen::Quaterniond::Identity());
   const double hover = AirframeParams().mass * AirframeParams().gravity;
   for (auto _ : state) {
-    physics.Step(hover, Eigen::Vector3d(1e-4, 0, 0), nullptr);
+    physics.Step(hover, Eigen::Vector3d::Zero(), nullptr);
     benchmark::DoNotOptimize(physics.State());
   }
 }
