@@ -54,10 +54,16 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(ekf_nodelet_rostest imav_ekf_ros)
   imav_strict(ekf_nodelet_rostest)
 
-  # On the real pipeline (simulator, detector, PnP as nodelets): a hover-and-move flight.
-  add_rostest_gtest(ekf_pipeline_rostest test/ekf_pipeline.test test/ekf_pipeline_rostest.cc)
-  target_link_libraries(ekf_pipeline_rostest ${catkin_LIBRARIES})
-  target_include_directories(ekf_pipeline_rostest PRIVATE ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
-  add_dependencies(ekf_pipeline_rostest ${catkin_EXPORTED_TARGETS})
-  imav_strict(ekf_pipeline_rostest)
+  # On the real pipeline (simulator, detector, PnP as nodelets): a hover-and-move flight. Only
+  # where those packages are part of the build (a whitelist build of imav_ekf alone skips it).
+  if(TARGET imav_sim_nodelets AND TARGET imav_detector_nodelets AND TARGET imav_pnp_nodelets)
+    add_rostest_gtest(ekf_pipeline_rostest test/ekf_pipeline.test test/ekf_pipeline_rostest.cc)
+    target_link_libraries(ekf_pipeline_rostest ${catkin_LIBRARIES})
+    target_include_directories(ekf_pipeline_rostest PRIVATE ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+    add_dependencies(ekf_pipeline_rostest ${catkin_EXPORTED_TARGETS} imav_ekf_nodelets imav_sim_nodelets
+      imav_detector_nodelets imav_pnp_nodelets imav_common_nodelets)
+    imav_strict(ekf_pipeline_rostest)
+  else()
+    message(STATUS "imav_ekf: imav_sim, imav_detector or imav_pnp not in this build: no pipeline rostest")
+  endif()
 endif()
