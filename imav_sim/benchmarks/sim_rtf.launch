@@ -3,6 +3,7 @@
        camera at 30 Hz, one subscriber (imav_sim_topic_probe, its own process) to every topic.
        roslaunch imav_sim sim_rtf.launch   (ends when the probe has seen sim_seconds) -->
   <arg name="sim_seconds" default="20"/>
+  <arg name="render" default="true" doc="false: no images, the rest of the simulator alone"/>
   <param name="/use_sim_time" value="true"/>
   <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen">
     <param name="num_worker_threads" value="1"/>
@@ -13,6 +14,7 @@
     <param name="camera_mount_file" value="$(find imav_common)/config/front_camera_mount.yaml"/>
     <param name="lockstep" value="false"/>
     <param name="real_time_factor" value="0.0"/>
+    <param name="render" value="$(arg render)"/>
   </node>
   <node pkg="imav_sim" type="imav_sim_topic_probe" name="probe" output="screen" required="true">
     <param name="sim_seconds" value="$(arg sim_seconds)"/>
