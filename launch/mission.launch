@@ -98,6 +98,8 @@
     <param name="camera_cut_time" value="$(arg camera_cut_time)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <!-- A recorder listens to sim/tick too: wait for it, so the bag starts at the first period. -->
+    <param if="$(arg record)" name="tick_subscribers" value="2"/>
   </node>
 
   <!-- rosbag record takes the topics as regular expressions (-e), matched whole. -->

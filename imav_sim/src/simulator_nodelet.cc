@@ -206,13 +206,18 @@ class SimulatorNodelet : public nodelet::Nodelet {
     }
   }
 
-  // Lockstep: waits (wall clock, bounded) until someone listens to the ticks, so the first ones are not lost.
-  void WaitForTickSubscriber() {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(settings_.lockstep_timeout_s);
-    while (!stop_ && ros::ok() && tick_pub_.getNumSubscribers() == 0 && std::chrono::steady_clock::now() < until) {
+  // Lockstep: waits (wall clock, bounded) until the expected listeners (the mission, and a recorder when
+  // one is asked for) subscribe to the ticks, so the first periods are neither lost nor unrecorded.
+  void WaitForTickSubscribers() {
+    const auto wanted = static_cast<uint32_t>(settings_.tick_subscribers);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(settings_.startup_timeout_s);
+    while (!stop_ && ros::ok() && tick_pub_.getNumSubscribers() < wanted && std::chrono::steady_clock::now() < until) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    if (tick_pub_.getNumSubscribers() == 0) NODELET_WARN("lockstep: nobody subscribes to sim/tick; each period will time out");
+    if (tick_pub_.getNumSubscribers() < wanted) {
+      NODELET_WARN("lockstep: %u of %u expected listeners on sim/tick after %.0f s; starting anyway",
+                   tick_pub_.getNumSubscribers(), wanted, settings_.startup_timeout_s);
+    }
   }
 
   void Run() {
@@ -226,7 +231,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
     NODELET_INFO("simulating at %.0f Hz physics, %s", settings_.config.physics_rate,
                  settings_.lockstep ? "lockstep" : "free running");
     PublishClock(0.0);
-    if (settings_.lockstep) WaitForTickSubscriber();
+    if (settings_.lockstep) WaitForTickSubscribers();
     PeriodOutput out;
     bool cut_logged = false;
     const auto wall_start = std::chrono::steady_clock::now();
