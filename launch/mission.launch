@@ -7,7 +7,7 @@
 <launch>
   <!-- The run -->
   <arg name="headless" default="true" doc="false: also start rviz (launch/rviz.launch)"/>
-  <arg name="seed" default="1" doc="the simulator's random seed: the same seed repeats the flight bit for bit in lockstep"/>
+  <arg name="seed" default="1" doc="the simulator's random seed: with lockstep, the simulator repeats its own streams bit for bit for a seed"/>
   <arg name="start_x" default="0.0" doc="take-off position, world metres (the façade is at x = 10)"/>
   <arg name="start_y" default="0.0"/>
   <arg name="start_yaw" default="0.0" doc="take-off yaw, degrees (counter-clockwise from +x); 0 faces the façade"/>
@@ -39,9 +39,9 @@
 
   <param name="/use_sim_time" value="true"/>
 
-  <!-- One worker thread: callbacks then run one at a time in publish order, so the lockstep flight
-       (simulator -> detector -> PnP -> EKF -> mission -> ack) repeats bit for bit for a seed, and
-       nothing needs locking. The pipeline is a chain within each frame anyway, so more threads
+  <!-- One worker thread: callbacks then run one at a time, so the lockstep chain
+       (simulator -> detector -> PnP -> EKF -> mission -> ack) needs no locking and varies little
+       between runs of a seed (not yet bit for bit: see the README). The pipeline is a chain within each frame anyway, so more threads
        would only add nondeterminism. required: when the mission ends it shuts the manager down,
        which ends the whole launch. -->
   <node pkg="nodelet" type="nodelet" name="imav_manager" args="manager" output="screen" required="true">
