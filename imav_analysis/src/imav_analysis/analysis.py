@@ -1,4 +1,6 @@
 """The whole analysis of one bag: every source against ground truth, the detector, the bound."""
+import os
+
 import numpy as np
 
 from . import crb
@@ -152,14 +154,15 @@ def analyse(data, arena, camera, options, world_frame="world"):
     r.distance_bins = distance_bins(list(r.evaluations.values()), arena.facade_x, options.bin_width_m)
     gt = data.ground_truth
     r.info = {
-        "bag": data.path,
+        # File names, not paths: a committed report must not carry the machine it was made on.
+        "bag": os.path.basename(data.path),
         "ground_truth": {"poses": len(gt), "frames_id": list(data.ground_truth_frames),
                          "start_s": float(gt.times[0]), "end_s": float(gt.times[-1])},
         "pnp_source": data.pnp_source,
         "pnp_frames": data.pnp_frames,
         "tolerance_s": options.tolerance_s,
         "facade_x_m": arena.facade_x,
-        "arena": arena.path,
+        "arena": os.path.basename(arena.path),
         "ekf_status_last": data.ekf_status,
         "warnings": r.warnings,
         "topics": {t: {"type": ty, "messages": n} for t, (ty, n) in sorted(data.topics.items())},
