@@ -167,6 +167,41 @@ TEST_F(RenderSceneTest, DistractorsHideFramesInFrontAndAreHiddenBehindWalls) {
   EXPECT_LT(image.O2(hidden.x(), hidden.y()), 0.0) << "the box behind the wall shows through it";
 }
 
+TEST_F(RenderSceneTest, PaintersOrderDrawsWhatTheDepthBufferDraws) {
+  // Without distractors the scene is drawn without a depth buffer; a box buried under the ground
+  // (hidden from every pose) turns the depth buffer on. Seen from outside, beside and above the
+  // house, through both openings, inside the window and in the house, the images must agree but
+  // where the depth buffer cannot resolve two interior faces meeting at a corner: a few pixels,
+  // which then differ by at most the sun's share of the interior's shading (the faces share their
+  // albedo). Drawing a face out of order would repaint whole areas with another colour.
+  const double x = m_.arena.FacadeX();
+  const std::vector<Eigen::Isometry3d> poses = {
+      test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0),          test::OpticalInWorld(m_, 6.0, 4.0, 1.5, -35.0),
+      test::OpticalInWorld(m_, 7.0, -8.0, 2.0, 60.0),         test::OpticalInWorld(m_, 8.5, 2.0, 1.0, 0.0),
+      test::OpticalInWorld(m_, 8.0, -1.5, 1.5, 10.0, 15.0),   test::OpticalInWorld(m_, x + 0.05, -1.5, 1.5, 20.0),
+      test::OpticalInWorld(m_, 12.0, -1.5, 1.5, 180.0),       test::OpticalInWorld(m_, 13.0, 1.0, 1.0, 140.0, -20.0),
+      test::OpticalInWorld(m_, 11.0, 0.0, 2.5, 90.0),         test::OpticalInWorld(m_, 2.0, 0.0, 6.0, 0.0, 30.0),
+      test::OpticalInWorld(m_, 22.0, 3.0, 1.0, 160.0)};
+  const RenderSettings plain = test::NoiseFree();
+  RenderSettings buried = plain;
+  buried.distractors.push_back({{x + 2.0, -1.0, -6.0}, {x + 3.0, 1.0, -5.0}, {1.0, 0.0, 0.0}});
+  const double shading = 255 * m_.arena.interior_colour.maxCoeff() * plain.sun * plain.exposure + 1.0;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    const Image painted = Render(poses[i], plain);
+    const Image depth = Render(poses[i], buried);
+    size_t differ = 0;
+    int worst = 0;
+    for (size_t k = 0; k < painted.rgb.size(); k += 3) {
+      int d = 0;
+      for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(painted.rgb[k + c]) - int(depth.rgb[k + c])));
+      differ += d > 0;
+      worst = std::max(worst, d);
+    }
+    EXPECT_LE(differ, painted.rgb.size() / 3 / 1000) << "pose " << i;
+    EXPECT_LE(worst, shading) << "pose " << i;
+  }
+}
+
 TEST_F(RenderSceneTest, ExposureScalesTheImageAndSaturates) {
   const Eigen::Isometry3d pose = test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0);
   RenderSettings s = test::NoiseFree();

@@ -4,6 +4,9 @@
 // distortion with the sensor noise added (DistortionMap). With motion blur, the sub-frames are
 // averaged before the remap. Depth is reversed (1 at the near plane, float).
 //
+// The static scene is drawn in painter's order (StaticSceneMesh) without a depth buffer, which
+// llvmpipe would otherwise clear, test and write on every pixel (a third of the frame's cost);
+// only with distractors, which can stand in front of the house or behind it, is depth used.
 // The door's and window's frames, the edges every pose estimate is measured on, are painted over
 // the wall exactly on the façade plane, blended with their exact pixel coverage (FrameRingMesh):
 // subpixel-accurate edges at a fraction of multisampling's cost, which llvmpipe pays on every
@@ -330,7 +333,6 @@ bool OsMesaRenderer::Init(std::string* error) {
   auto clip_control = reinterpret_cast<PFNGLCLIPCONTROLPROC>(OSMesaGetProcAddress("glClipControl"));
   if (!clip_control) return SetError(error, "the OpenGL implementation lacks glClipControl"), false;
   clip_control(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
-  glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_GREATER);
   glClearDepth(0.0);
   glEnable(GL_CULL_FACE);
@@ -371,9 +373,11 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
   glViewport(0, 0, p.width, p.height);
   const Eigen::Vector3d sky = (arena_.sky_colour * s.exposure).cwiseMin(1.0);
   glClearColor(static_cast<float>(sky.x()), static_cast<float>(sky.y()), static_cast<float>(sky.z()), 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  const bool depth = distractor_vertices_ > 0;
+  glClear(depth ? GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT);
   set_uniforms(scene_program_);
   glBindVertexArray(scene_vao_);
+  if (depth) glEnable(GL_DEPTH_TEST);
   glDrawArrays(GL_TRIANGLES, 0, static_vertices_);
 
   // The frames over the wall: blended by coverage, neither testing nor writing depth.
@@ -389,12 +393,13 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
   glEnable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
   glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(ring.size()));
-  glEnable(GL_DEPTH_TEST);
   glDisable(GL_BLEND);
-  if (distractor_vertices_ > 0) {
+  if (depth) {
+    glEnable(GL_DEPTH_TEST);
     set_uniforms(scene_program_);
     glBindVertexArray(scene_vao_);
     glDrawArrays(GL_TRIANGLES, static_vertices_, distractor_vertices_);
+    glDisable(GL_DEPTH_TEST);
   }
 
   glReadPixels(0, 0, p.width, p.height, GL_RGBA, GL_UNSIGNED_BYTE, pinhole_.data());

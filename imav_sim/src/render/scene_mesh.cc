@@ -40,15 +40,34 @@ std::array<Face, 6> BoxFaces(const Vector3d& lo, const Vector3d& hi) {
   }};
 }
 
-bool InsideClosed(const Vector3d& p, const Box& b) {
-  return (p.array() >= b.min.array()).all() && (p.array() <= b.max.array()).all();
-}
-
-bool InsideOpen(const Vector3d& p, const Box& b) {
-  return (p.array() > b.min.array()).all() && (p.array() < b.max.array()).all();
+bool InsideOpen(const Vector3d& p, const Vector3d& lo, const Vector3d& hi) {
+  return (p.array() > lo.array()).all() && (p.array() < hi.array()).all();
 }
 
 constexpr double kEps = 1e-6;  // metres: far below any size in the arena, far above rounding
+
+// A rectangle on an axis-aligned plane, in the plane's two other axes (axis + 1, axis + 2 mod 3).
+struct Rect {
+  double lo[2], hi[2];
+};
+
+// `r` minus `cut`, as up to four rectangles appended to `out`.
+void Subtract(const Rect& r, const Rect& cut, std::vector<Rect>* out) {
+  const bool apart = cut.lo[0] >= r.hi[0] - kEps || cut.hi[0] <= r.lo[0] + kEps || cut.lo[1] >= r.hi[1] - kEps ||
+                     cut.hi[1] <= r.lo[1] + kEps;
+  if (apart) {
+    out->push_back(r);
+    return;
+  }
+  if (cut.lo[0] > r.lo[0] + kEps) out->push_back({{r.lo[0], r.lo[1]}, {cut.lo[0], r.hi[1]}});
+  if (cut.hi[0] < r.hi[0] - kEps) out->push_back({{cut.hi[0], r.lo[1]}, {r.hi[0], r.hi[1]}});
+  const double a = std::max(r.lo[0], cut.lo[0]), b = std::min(r.hi[0], cut.hi[0]);
+  if (cut.lo[1] > r.lo[1] + kEps) out->push_back({{a, r.lo[1]}, {b, cut.lo[1]}});
+  if (cut.hi[1] < r.hi[1] - kEps) out->push_back({{a, cut.hi[1]}, {b, r.hi[1]}});
+}
+
+// Where a piece of the house's surface lies, which fixes its place in the drawing order.
+enum class Part { kCavity, kReveal, kHull };
 
 }  // namespace
 
@@ -72,24 +91,57 @@ Mesh StaticSceneMesh(const Arena& arena) {
     }
   }
 
+  // The surface of the union of the solids: every box face minus what other solids cover just in
+  // front of it, sorted by part. The hull is a box and the cavity convex, so no two front-facing
+  // pieces of one part overlap on screen; a reveal (inside an opening) can only hide the cavity, and
+  // the hull can hide both but nothing can hide it. Faces on the ground face down and are left out.
+  const double t = arena.wall_thickness;
+  const Vector3d cavity_lo(h.min.x() + t, h.min.y() + t, h.min.z());
+  const Vector3d cavity_hi = h.max.array() - t;
+  std::array<Mesh, 3> parts;
   for (size_t s = 0; s < arena.solids.size(); ++s) {
     const Box& box = arena.solids[s];
-    for (const Face& face : BoxFaces(box.min, box.max)) {
-      // A face lying against another solid over its whole area can never be seen.
-      bool covered = false;
-      for (size_t o = 0; o < arena.solids.size() && !covered; ++o) {
-        if (o == s) continue;
-        covered = std::all_of(face.corners.begin(), face.corners.end(), [&](const Vector3d& c) {
-          return InsideClosed(c + kEps * face.normal, arena.solids[o]);
-        });
+    for (int axis = 0; axis < 3; ++axis) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      for (const double side : {-1.0, 1.0}) {
+        const double plane = side > 0 ? box.max[axis] : box.min[axis];
+        const double front = plane + side * kEps;
+        if (axis == 2 && front < 0.0) continue;
+        std::vector<Rect> pieces = {{{box.min[u], box.min[v]}, {box.max[u], box.max[v]}}};
+        for (size_t o = 0; o < arena.solids.size() && !pieces.empty(); ++o) {
+          const Box& other = arena.solids[o];
+          if (o == s || !(other.min[axis] < front && front < other.max[axis])) continue;
+          std::vector<Rect> left;
+          for (const Rect& r : pieces) Subtract(r, {{other.min[u], other.min[v]}, {other.max[u], other.max[v]}}, &left);
+          pieces.swap(left);
+        }
+        Vector3d normal = Vector3d::Zero();
+        normal[axis] = side;
+        for (const Rect& r : pieces) {
+          auto corner = [&](int i, int j) {
+            Vector3d c;
+            c[axis] = plane;
+            c[u] = i ? r.hi[0] : r.lo[0];
+            c[v] = j ? r.hi[1] : r.lo[1];
+            return c;
+          };
+          const Vector3d centre = (corner(0, 0) + corner(1, 1)) / 2 + kEps * normal;
+          const Part part = InsideOpen(centre, cavity_lo, cavity_hi) ? Part::kCavity
+                            : InsideOpen(centre, h.min, h.max)       ? Part::kReveal
+                                                                     : Part::kHull;
+          const Vector3d& albedo = part == Part::kHull ? arena.wall_colour : arena.interior_colour;
+          Mesh* out = &parts[static_cast<size_t>(part)];
+          // (u, v, axis) is right-handed: u, v counter-clockwise seen from +axis.
+          if (side > 0) {
+            AddQuad(corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1), normal, albedo, out);
+          } else {
+            AddQuad(corner(0, 0), corner(0, 1), corner(1, 1), corner(1, 0), normal, albedo, out);
+          }
+        }
       }
-      if (covered) continue;
-      const Vector3d centre = (face.corners[0] + face.corners[2]) / 2;
-      const bool inside = InsideOpen(centre + kEps * face.normal, h);
-      AddQuad(face.corners[0], face.corners[1], face.corners[2], face.corners[3], face.normal,
-              inside ? arena.interior_colour : arena.wall_colour, &mesh);
     }
   }
+  for (const Mesh& part : parts) mesh.insert(mesh.end(), part.begin(), part.end());
   return mesh;
 }
 

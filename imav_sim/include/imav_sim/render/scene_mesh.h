@@ -18,9 +18,10 @@ struct MeshVertex {
 
 using Mesh = std::vector<MeshVertex>;  // a triangle list
 
-// Ground (cut around the house, whose floor has the interior colour) and every solid of the house.
-// Faces towards the outside have the wall colour, faces inside the house's extent (the interior and
-// the reveals of the openings) the interior colour; faces covered by another solid are left out.
+// Ground (cut around the house, whose floor has the interior colour) and the visible surface of the
+// house's solids, in an order that draws it right from any viewpoint above the ground without a
+// depth test (back faces culled): ground, the cavity's faces, the reveals of the openings, the
+// hull's faces. Hull faces have the wall colour, the others the interior colour.
 Mesh StaticSceneMesh(const Arena& arena);
 
 // A painted frame (the door's or the window's) for the anti-aliased pass: its pixels' coverage is
