@@ -2,14 +2,17 @@
 // the simulator's lockstep handshake.
 //
 // Lockstep (docs/architecture.md): on sim/tick the mission computes the cmd_vel of that control
-// period and returns the tick on sim/ack. When the tick carried an image it first waits until that
-// frame has gone through the pipeline: ekf/status reporting a newer last_frame_stamp (pose_source
-// ekf), or detector/landmarks for it (pose_source ground_truth, no EKF needed); before the pipeline
-// has answered any frame (nodelets still loading) it does not wait. Time is the tick's
-// stamp; nothing reads ros::Time::now() for the algorithm.
+// period and returns the tick on sim/ack, once the period's data have gone through the pipeline, so
+// that what the mission sees never depends on thread timing. A tick with an image waits until its
+// frame has been processed: ekf/status reporting a last_frame_stamp within the tick's period, i.e.
+// after the previous tick (pose_source ekf), or detector/landmarks for it (pose_source
+// ground_truth). A tick without an image (camera cut) is answered after the callbacks already queued
+// on the manager's single worker thread (the EKF's handling of the period's IMU, hence its odometry,
+// came before the tick). Time is the tick's stamp; nothing reads ros::Time::now() for the algorithm.
 // The simulator starts once sim/tick has a subscriber, so the mission subscribes only when the
-// pipeline's nodelets have advertised their outputs (the master lists them): then no early frame
-// is lost to a nodelet still loading, and a seed repeats its flight whatever the loading order.
+// pipeline's nodelets have advertised their per-frame outputs (the master lists them), which each
+// stage does last in its set-up: then every stage is subscribed to its inputs, no early frame is
+// lost, and a seed repeats its flight bit for bit whatever the loading order.
 //
 // Parameters (private, read once): arena_file, mission_file (required); result_file (""=none);
 // pose_source (ekf | ground_truth); entry ("" = the mission file's choice; window | door);
@@ -23,10 +26,13 @@
 #include <ros/ros.h>
 #include <std_msgs/Empty.h>
 
+#include <ros/callback_queue_interface.h>
+
 #include <boost/make_shared.hpp>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/master.h>
@@ -38,9 +44,32 @@
 
 namespace imav::mission {
 
+// A function run as a callback of a queue, after the callbacks already queued there.
+class QueuedCall : public ros::CallbackInterface {
+ public:
+  explicit QueuedCall(std::function<void()> f) : f_(std::move(f)) {}
+  CallResult call() override {
+    f_();
+    return Success;
+  }
+
+ private:
+  std::function<void()> f_;
+};
+
 class MissionNodelet : public nodelet::Nodelet {
+ public:
+  // A deferred answer must not run once the nodelet is gone (removeByID waits for one being called).
+  ~MissionNodelet() override {
+    if (queue_) queue_->removeByID(QueueId());
+  }
+
+ private:
+  uint64_t QueueId() const { return reinterpret_cast<uint64_t>(this); }
+
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
+    queue_ = nh.getCallbackQueue();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     std::string arena_file, mission_file, entry;
     double max_tilt_deg = 12.0, max_yaw_rate_deg = 100.0;
@@ -129,8 +158,10 @@ class MissionNodelet : public nodelet::Nodelet {
     const bool late = (ros::WallTime::now() - init_wall_).toSec() > pipeline_wait_s_;
     if (!missing.empty() && !late) return;
     if (!missing.empty()) {
-      NODELET_WARN("the pipeline is incomplete after %.0f s (nobody advertises%s): starting anyway", pipeline_wait_s_,
-                   missing.c_str());
+      NODELET_WARN("the pipeline is incomplete after %.0f s (nobody advertises%s): starting anyway, answering "
+                   "every tick at once (NOT lockstep: the flight will not repeat for a seed)",
+                   pipeline_wait_s_, missing.c_str());
+      wait_for_frames_ = false;
     } else {
       NODELET_INFO("pipeline ready: subscribing to %s, the simulator starts", topics::kSimTick);
     }
@@ -144,26 +175,36 @@ class MissionNodelet : public nodelet::Nodelet {
       if (lockstep_) ack_pub_.publish(tick);
       return;
     }
-    if (pending_) Answer();  // the previous tick's frame never came through: answer it now
+    if (pending_) Answer();  // the simulator timed out waiting for the previous tick's answer: answer it now
     pending_ = tick;
+    period_start_ = last_tick_;
+    last_tick_ = tick->header.stamp.toSec();
     last_tick_wall_ = ros::WallTime::now();
     if (!started_) {
       started_ = true;
       wall_start_ = last_tick_wall_;
-      sim_start_ = tick->header.stamp.toSec();
+      sim_start_ = last_tick_;
     }
-    if (!lockstep_ || !tick->image_published || FrameThrough()) Answer();
+    if (!lockstep_ || !wait_for_frames_) {
+      Answer();
+    } else if (!tick->image_published) {
+      queue_->addCallback(boost::make_shared<QueuedCall>([this, tick] {
+        if (pending_ == tick) Answer();
+      }), QueueId());
+    } else if (FrameThrough()) {
+      Answer();
+    }
   }
 
-  // The pending tick's frame has come through the pipeline. Until the pipeline has answered a first
-  // frame (its nodelets may still be loading) there is nothing to wait for.
-  bool FrameThrough() const { return newest_frame_ == kNever || newest_frame_ > answered_frame_; }
+  // The pending tick's image has come through the pipeline: a frame stamped within its period
+  // (the image is stamped at most one period before the tick, after the previous tick).
+  bool FrameThrough() const { return pending_ && pending_->image_published && newest_frame_ > period_start_; }
 
   void OnEkfStatus(const imav_msgs::FilterStatusConstPtr& status) {
     health_ = HealthFromStatus(*status);
     sigma_ = std::isfinite(status->position_sigma_max) ? status->position_sigma_max : INFINITY;
     if (status->last_frame_stamp.toSec() > newest_frame_) newest_frame_ = status->last_frame_stamp.toSec();
-    if (pending_ && pending_->image_published && newest_frame_ > answered_frame_) Answer();
+    if (lockstep_ && wait_for_frames_ && FrameThrough()) Answer();
   }
 
   void OnEkfOdom(const nav_msgs::OdometryConstPtr& odom) {
@@ -193,7 +234,7 @@ class MissionNodelet : public nodelet::Nodelet {
     if (window) window_seen_ = t;
     if (pose_source_ == "ground_truth") {
       if (t > newest_frame_) newest_frame_ = t;
-      if (pending_ && pending_->image_published && newest_frame_ > answered_frame_) Answer();
+      if (lockstep_ && wait_for_frames_ && FrameThrough()) Answer();
     }
   }
 
@@ -232,7 +273,6 @@ class MissionNodelet : public nodelet::Nodelet {
   void Answer() {
     const imav_msgs::SimTickConstPtr tick = pending_;
     pending_.reset();
-    answered_frame_ = newest_frame_;
     const double t = tick->header.stamp.toSec();
     sim_now_ = t;
     const size_t decisions_before = machine_->decisions().size();
@@ -241,12 +281,23 @@ class MissionNodelet : public nodelet::Nodelet {
       const Decision& d = machine_->decisions()[i];
       NODELET_INFO("[mission t=%.2f %s] %s", d.t - sim_start_, d.state.c_str(), d.text.c_str());
     }
+    Digest(t, out);
     if (out.takeoff) takeoff_pub_.publish(boost::make_shared<std_msgs::Empty>());
     if (out.land) land_pub_.publish(boost::make_shared<std_msgs::Empty>());
     cmd_pub_.publish(boost::make_shared<geometry_msgs::Twist>(TwistFromCommand(out.cmd)));
     PublishState(tick->header.stamp);
     if (lockstep_) ack_pub_.publish(tick);
     if (machine_->done()) Finish("");
+  }
+
+  // FNV-1a over the bits of every answer (its stamp and what was sent): one number that tells
+  // whether two flights commanded exactly the same (logged at the end).
+  void Digest(double t, const Output& out) {
+    const double values[] = {t, out.cmd.forward, out.cmd.left, out.cmd.up, out.cmd.yaw_rate,
+                             out.takeoff ? 1.0 : 0.0, out.land ? 1.0 : 0.0};
+    const auto* bytes = reinterpret_cast<const unsigned char*>(values);
+    for (size_t i = 0; i < sizeof(values); ++i) command_digest_ = (command_digest_ ^ bytes[i]) * 0x100000001b3ULL;
+    ++answers_;
   }
 
   void PublishState(const ros::Time& stamp) {
@@ -283,11 +334,13 @@ class MissionNodelet : public nodelet::Nodelet {
     result.wall_time_s = (ros::WallTime::now() - wall_start_).toSec();
     result.pose_source = pose_source_;
     const std::string json = ToJson(result);
-    char summary[256];
+    char summary[320];
     std::snprintf(summary, sizeof(summary),
-                  "mission %s: %s, entry '%s', landed inside %s, %d collisions, %.1f s sim in %.1f s wall",
+                  "mission %s: %s, entry '%s', landed inside %s, %d collisions, %.1f s sim in %.1f s wall; "
+                  "command digest %016llx over %llu answers",
                   result.success ? "SUCCEEDED" : "FAILED", result.reason.c_str(), result.entry.c_str(),
-                  result.landed_inside ? "yes" : "no", result.collisions, result.sim_time_s, result.wall_time_s);
+                  result.landed_inside ? "yes" : "no", result.collisions, result.sim_time_s, result.wall_time_s,
+                  static_cast<unsigned long long>(command_digest_), static_cast<unsigned long long>(answers_));
     if (result.success) {
       NODELET_INFO("%s", summary);
     } else {
@@ -330,14 +383,18 @@ class MissionNodelet : public nodelet::Nodelet {
   bool crashed_ = false;
   // Lockstep.
   imav_msgs::SimTickConstPtr pending_;
-  double newest_frame_ = kNever, answered_frame_ = kNever;
+  double newest_frame_ = kNever;           // the newest frame the pipeline has processed
+  double last_tick_ = kNever, period_start_ = kNever;  // the pending tick's period: (period_start_, last_tick_]
+  bool wait_for_frames_ = true;           // false when the pipeline was incomplete at the start
   bool started_ = false, finished_ = false;
+  uint64_t command_digest_ = 0xcbf29ce484222325ULL, answers_ = 0;
   double sim_start_ = 0.0, sim_now_ = 0.0;
   ros::WallTime wall_start_, last_tick_wall_;
 
   ros::Publisher cmd_pub_, takeoff_pub_, land_pub_, state_pub_, ack_pub_;
   ros::Subscriber tick_sub_, gt_sub_, landmarks_sub_, navdata_sub_, collision_sub_, odom_sub_, status_sub_;
   ros::WallTimer watchdog_;
+  ros::CallbackQueueInterface* queue_ = nullptr;
 };
 
 }  // namespace imav::mission
