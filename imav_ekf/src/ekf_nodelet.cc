@@ -47,11 +47,11 @@ class EkfNodelet : public nodelet::Nodelet {
       NODELET_FATAL("refusing to start: %s%s", error.c_str(), pnp_method_.empty() ? "~pnp_method is empty" : "");
       return;
     }
+    // Callbacks may start (on the manager's worker) before this set-up ends: they wait for it.
+    std::lock_guard<std::mutex> lock(mutex_);
     ekf_ = std::make_unique<Ekf>(params);
     gyro_density2_ = params.imu.gyro_noise_density * params.imu.gyro_noise_density;
 
-    odom_pub_ = nh.advertise<nav_msgs::Odometry>(topics::kEkfOdom, 50);
-    status_pub_ = nh.advertise<imav_msgs::FilterStatus>(topics::kEkfStatus, 50);
     innovation_pub_ = nh.advertise<imav_msgs::FilterInnovation>(topics::kEkfInnovations, 100);
     if (publish_tf_) {
       geometry_msgs::TransformStamped world_to_odom;
@@ -65,6 +65,10 @@ class EkfNodelet : public nodelet::Nodelet {
     frame_sub_ = nh.subscribe(topics::kPnpFrame, 30, &EkfNodelet::OnFrame, this, ros::TransportHints().tcpNoDelay());
     sonar_sub_ = nh.subscribe(topics::kSonar, 50, &EkfNodelet::OnSonar, this, ros::TransportHints().tcpNoDelay());
     navdata_sub_ = nh.subscribe(topics::kNavdata, 50, &EkfNodelet::OnNavdata, this, ros::TransportHints().tcpNoDelay());
+    // The outputs last: the master listing them tells the lockstep mission that this stage is
+    // subscribed to all its inputs (docs/architecture.md, Lockstep).
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>(topics::kEkfOdom, 50);
+    status_pub_ = nh.advertise<imav_msgs::FilterStatus>(topics::kEkfStatus, 50);
   }
 
   void OnImu(const sensor_msgs::ImuConstPtr& msg) {
