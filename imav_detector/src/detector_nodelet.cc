@@ -19,6 +19,7 @@
 #include <boost/make_shared.hpp>
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 #include <sstream>
 
@@ -35,13 +36,17 @@ class DetectorNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     if (!ReadOptions(getPrivateNodeHandle(), &options_)) return;
-    landmarks_pub_ = nh.advertise<imav_msgs::LandmarkDetections>(topics::kLandmarks, 10);
+    // Callbacks may start (on the manager's worker) before this set-up ends: they wait for it.
+    std::lock_guard<std::mutex> lock(setup_mutex_);
     const ros::SubscriberStatusCallback connection = [this](const ros::SingleSubscriberPublisher&) {
       debug_wanted_ = debug_pub_.getNumSubscribers() > 0;
     };
     debug_pub_ = nh.advertise<sensor_msgs::Image>(topics::kDetectorDebugImage, 1, connection, connection);
     info_sub_ = nh.subscribe(topics::kFrontCameraInfo, 5, &DetectorNodelet::OnCameraInfo, this);
     image_sub_ = nh.subscribe(topics::kFrontImage, 5, &DetectorNodelet::OnImage, this);
+    // The output last: the master listing it tells the lockstep mission that this stage is
+    // subscribed to its inputs (docs/architecture.md, Lockstep).
+    landmarks_pub_ = nh.advertise<imav_msgs::LandmarkDetections>(topics::kLandmarks, 10);
   }
 
   bool ReadOptions(const ros::NodeHandle& pnh, DetectorOptions* o) {
@@ -82,7 +87,10 @@ class DetectorNodelet : public nodelet::Nodelet {
     return true;
   }
 
-  void OnCameraInfo(const sensor_msgs::CameraInfoConstPtr& info) { info_ = info; }
+  void OnCameraInfo(const sensor_msgs::CameraInfoConstPtr& info) {
+    std::lock_guard<std::mutex> lock(setup_mutex_);
+    info_ = info;
+  }
 
   // The detector for the latest camera_info, rebuilt only when the camera changes.
   bool CurrentDetector(std::string* error) {
@@ -152,6 +160,7 @@ class DetectorNodelet : public nodelet::Nodelet {
   }
 
   void OnImage(const sensor_msgs::ImageConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(setup_mutex_);
     const auto start = std::chrono::steady_clock::now();
     auto out = boost::make_shared<imav_msgs::LandmarkDetections>();
     out->header = msg->header;
@@ -190,6 +199,7 @@ class DetectorNodelet : public nodelet::Nodelet {
   }
 
   DetectorOptions options_;
+  std::mutex setup_mutex_;
   ros::Publisher landmarks_pub_, debug_pub_;
   ros::Subscriber info_sub_, image_sub_;
   std::atomic<bool> debug_wanted_{false};
