@@ -6,17 +6,21 @@
 //             (front_camera_optical in world), geometry_msgs/PoseWithCovarianceStamped, frame world.
 // Parameters: ~arena_file (required), ~methods (list; default every method),
 //             ~max_reproj_rms_px (default 10).
-// The mount base_link -> front_camera_optical comes from tf (static); until it is there the
-// estimates say so and no pose is published. Covariances: world_pose.h (x, y, z, then a rotation
-// vector about the fixed world axes).
+// The mount base_link -> front_camera_optical comes from static tf (/tf_static, read on this
+// nodelet's own queue, so it is in hand in the same order on every run): the nodelet subscribes to
+// the detections and advertises pnp/frame only once it has the mount, so every frame it publishes
+// is solved with it, and the master listing pnp/frame tells the lockstep mission that this stage is
+// ready (docs/architecture.md, Lockstep). Until then it warns every few seconds. Covariances:
+// world_pose.h (x, y, z, then a rotation vector about the fixed world axes).
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <imav_msgs/LandmarkDetections.h>
 #include <imav_msgs/PnpFrame.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
-#include <tf2_ros/buffer.h>
-#include <tf2_ros/transform_listener.h>
+#include <tf2/buffer_core.h>
+#include <tf2/exceptions.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include <Eigen/Geometry>
 #include <boost/make_shared.hpp>
@@ -115,13 +119,50 @@ class PnpNodelet : public nodelet::Nodelet {
       outputs_.clear();
       return;
     }
-    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
-    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
-    frame_pub_ = nh.advertise<imav_msgs::PnpFrame>(topics::kPnpFrame, 10);
     camera_info_sub_ = nh.subscribe(topics::kFrontCameraInfo, 1, &PnpNodelet::OnCameraInfo, this);
+    NODELET_INFO("pnp: arena %s, methods:%s, max_reproj_rms_px %g, corners_raw with the camera_info distortion; "
+                 "waiting for the camera mount %s -> %s on %s",
+                 arena_file.c_str(), list.c_str(), options_.max_reproj_rms_px, frames::kBase,
+                 frames::kFrontCameraOptical, kTfStatic);
+    std::lock_guard<std::mutex> lock(mount_mutex_);  // OnTfStatic may run before onInit returns
+    mount_wait_timer_ = nh.createWallTimer(ros::WallDuration(5.0), [this](const ros::WallTimerEvent&) {
+      std::lock_guard<std::mutex> lock(mount_mutex_);
+      if (!have_mount_) {
+        NODELET_WARN("pnp: still no camera mount %s -> %s on %s: not solving", frames::kBase,
+                     frames::kFrontCameraOptical, kTfStatic);
+      }
+    });
+    tf_static_sub_ = nh.subscribe(kTfStatic, 10, &PnpNodelet::OnTfStatic, this);
+  }
+
+  // Static transforms go into the buffer until the mount can be looked up; then the nodelet starts.
+  void OnTfStatic(const tf2_msgs::TFMessage::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mount_mutex_);
+    if (have_mount_) return;
+    for (const geometry_msgs::TransformStamped& t : msg->transforms) {
+      try {
+        tf_buffer_.setTransform(t, "tf_static", true);
+      } catch (const tf2::TransformException& e) {
+        NODELET_WARN_THROTTLE(5.0, "pnp: ignoring a static transform: %s", e.what());
+      }
+    }
+    if (!tf_buffer_.canTransform(frames::kBase, frames::kFrontCameraOptical, ros::Time(0))) return;
+    try {
+      body_to_camera_ = ToIsometry(
+          tf_buffer_.lookupTransform(frames::kBase, frames::kFrontCameraOptical, ros::Time(0)).transform);
+    } catch (const tf2::TransformException& e) {
+      NODELET_WARN_THROTTLE(5.0, "pnp: %s", e.what());
+      return;
+    }
+    have_mount_ = true;
+    mount_wait_timer_.stop();
+    tf_static_sub_.shutdown();
+    const Eigen::Vector3d p = body_to_camera_.translation();
+    NODELET_INFO("pnp: camera mount %s -> %s at (%.3f, %.3f, %.3f) m: solving", frames::kBase,
+                 frames::kFrontCameraOptical, p.x(), p.y(), p.z());
+    ros::NodeHandle& nh = getNodeHandle();
     detections_sub_ = nh.subscribe(topics::kLandmarks, 10, &PnpNodelet::OnDetections, this);
-    NODELET_INFO("pnp: arena %s, methods:%s, max_reproj_rms_px %g, corners_raw with the camera_info distortion",
-                 arena_file.c_str(), list.c_str(), options_.max_reproj_rms_px);
+    frame_pub_ = nh.advertise<imav_msgs::PnpFrame>(topics::kPnpFrame, 10);
   }
 
   void OnCameraInfo(const sensor_msgs::CameraInfo::ConstPtr& info) {
@@ -145,24 +186,6 @@ class PnpNodelet : public nodelet::Nodelet {
     have_camera_ = true;
   }
 
-  // The static mount, looked up without blocking until it is there.
-  bool Mount(Eigen::Isometry3d* body_to_camera) {
-    std::lock_guard<std::mutex> lock(mount_mutex_);
-    *body_to_camera = body_to_camera_;
-    if (have_mount_) return true;
-    std::string why;
-    if (!tf_buffer_->canTransform(frames::kBase, frames::kFrontCameraOptical, ros::Time(0), &why)) return false;
-    try {
-      body_to_camera_ = ToIsometry(
-          tf_buffer_->lookupTransform(frames::kBase, frames::kFrontCameraOptical, ros::Time(0)).transform);
-      have_mount_ = true;
-      *body_to_camera = body_to_camera_;
-    } catch (const tf2::TransformException& e) {
-      NODELET_WARN_THROTTLE(5.0, "pnp: %s", e.what());
-    }
-    return have_mount_;
-  }
-
   void OnDetections(const imav_msgs::LandmarkDetections::ConstPtr& msg) {
     auto frame = boost::make_shared<imav_msgs::PnpFrame>();
     frame->header.stamp = msg->header.stamp;
@@ -184,8 +207,6 @@ class PnpNodelet : public nodelet::Nodelet {
       problem.K = K_;
       problem.dist = dist_;
     }
-    Eigen::Isometry3d body_to_camera;
-    const bool mount = Mount(&body_to_camera);
     problem.object_points = points.object_points;
     problem.image_points = points.image_points;
     problem.sigma_px = points.sigma_px;
@@ -204,14 +225,9 @@ class PnpNodelet : public nodelet::Nodelet {
       est.status = r.status;
       est.reproj_rms_px = r.reproj_rms_px;
       est.time_us = r.time_us;
-      if (r.ok) est.world_in_camera = ToPoseMsg(r.R, r.t);
-      if (r.ok && !mount) {
-        est.ok = false;
-        est.status = std::string("no tf ") + frames::kBase + " -> " + frames::kFrontCameraOptical +
-                     " yet (world_in_camera is solved)";
-      }
-      if (est.ok) {
-        est.base_in_world = ToPoseWithCovariance(BodyInWorld(r.R, r.t, r.covariance, body_to_camera));
+      if (r.ok) {
+        est.world_in_camera = ToPoseMsg(r.R, r.t);
+        est.base_in_world = ToPoseWithCovariance(BodyInWorld(r.R, r.t, r.covariance, body_to_camera_));
         Publish(out.pose, msg->header.stamp, est.base_in_world);
         Publish(out.camera_pose, msg->header.stamp,
                 ToPoseWithCovariance(BodyInWorld(r.R, r.t, r.covariance, Eigen::Isometry3d::Identity())));
@@ -234,10 +250,11 @@ class PnpNodelet : public nodelet::Nodelet {
   Arena arena_;
   PnpOptions options_;
   std::vector<MethodOutput> outputs_;
-  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
-  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  static constexpr const char* kTfStatic = "/tf_static";  // tf2's topic of static transforms
+  tf2::BufferCore tf_buffer_;
   ros::Publisher frame_pub_;
-  ros::Subscriber camera_info_sub_, detections_sub_;
+  ros::Subscriber camera_info_sub_, detections_sub_, tf_static_sub_;
+  ros::WallTimer mount_wait_timer_;
   std::mutex camera_mutex_, mount_mutex_;
   bool have_camera_ = false;
   std::string camera_problem_;
