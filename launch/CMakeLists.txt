@@ -21,4 +21,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/mission_default.test)
   add_rostest(test/mission_camera_cut.test)
   add_rostest(test/mission_dark.test)
+  # Lockstep: two live flights with one seed are identical.
+  add_rostest(test/mission_repeat.test)
 endif()

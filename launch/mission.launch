@@ -7,7 +7,7 @@
 <launch>
   <!-- The run -->
   <arg name="headless" default="true" doc="false: also start rviz (launch/rviz.launch)"/>
-  <arg name="seed" default="1" doc="the simulator's random seed: with lockstep, the simulator repeats its own streams bit for bit for a seed"/>
+  <arg name="seed" default="1" doc="the simulator's random seed: with lockstep, the whole closed loop repeats its flight bit for bit for a seed"/>
   <arg name="start_x" default="0.0" doc="take-off position, world metres (the façade is at x = 10)"/>
   <arg name="start_y" default="0.0"/>
   <arg name="start_yaw" default="0.0" doc="take-off yaw, degrees (counter-clockwise from +x); 0 faces the façade"/>
@@ -39,11 +39,11 @@
 
   <param name="/use_sim_time" value="true"/>
 
-  <!-- One worker thread: callbacks then run one at a time, so the lockstep chain
-       (simulator -> detector -> PnP -> EKF -> mission -> ack) needs no locking and varies little
-       between runs of a seed (not yet bit for bit: see the README). The pipeline is a chain within each frame anyway, so more threads
-       would only add nondeterminism. required: when the mission ends it shuts the manager down,
-       which ends the whole launch. -->
+  <!-- One worker thread: the callbacks of all nodelets run one at a time, in the order their
+       messages were published, so with the lockstep handshake (docs/architecture.md) a seed
+       repeats its flight bit for bit (launch/test/mission_repeat.test). The pipeline is a chain
+       within each frame anyway, so more threads would only add nondeterminism. required: when the
+       mission ends it shuts the manager down, which ends the whole launch. -->
   <node pkg="nodelet" type="nodelet" name="imav_manager" args="manager" output="screen" required="true">
     <param name="num_worker_threads" value="1"/>
   </node>
@@ -81,8 +81,8 @@
     <param name="max_yaw_rate_deg" value="100.0"/>
   </node>
 
-  <!-- The simulator last: it starts stepping once the mission subscribes to sim/tick, which the
-       mission does when the pipeline's nodelets are loaded. -->
+  <!-- The simulator starts stepping once the mission subscribes to sim/tick, which the mission
+       does when the pipeline's nodelets are ready, whatever order the manager loads them in. -->
   <node pkg="nodelet" type="nodelet" name="simulator" args="load imav_sim/Simulator imav_manager" output="screen">
     <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
     <param name="camera_info_file" value="$(find imav_common)/config/ardrone_front.yaml"/>
@@ -98,11 +98,12 @@
     <param name="camera_cut_time" value="$(arg camera_cut_time)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
-    <!-- A recorder listens to sim/tick too: wait for it, so the bag starts at the first period. -->
-    <param if="$(arg record)" name="tick_subscribers" value="2"/>
   </node>
 
-  <!-- rosbag record takes the topics as regular expressions (-e), matched whole. -->
+  <!-- rosbag record takes the topics as regular expressions (-e), matched whole. With sim time it
+       subscribes only once /clock is past zero, i.e. once the simulator runs, so the simulator
+       does not wait for it (it would wait its whole startup_timeout_s for nothing): the bag starts
+       a few periods into the flight. It listens over TCP and never affects the flight. -->
   <group if="$(arg record)">
     <node if="$(arg record_images)" pkg="rosbag" type="record" name="record"
           args="-e -O $(arg bag) $(arg record_topics) /ardrone/front/image_raw"/>

@@ -1,0 +1,103 @@
+#!/usr/bin/python3
+"""Flies the full mission twice with the same seed, live and at the same time, each on a ROS master
+of its own (one master has one /clock), and asserts that the flights are identical: the results
+JSON equal in every field but the wall-clock ones (wall_time_s, real_time_factor), so the final
+ground-truth position bit for bit, the same sim_time_s and the same decisions at the same times,
+and the same digest of every command the mission sent (logged when the mission ends).
+
+Private parameters: seed (1), launch_file (mission.launch), timeout_s (wall seconds per run, 240),
+args (extra roslaunch arguments, a string).
+"""
+import json
+import os
+import re
+import shlex
+import shutil
+import signal
+import socket
+import subprocess
+import tempfile
+import time
+import unittest
+
+import rospy
+import rostest
+
+WALL_CLOCK_KEYS = ("wall_time_s", "real_time_factor")
+LOCKSTEP_BROKEN = "lockstep: no sim/ack"  # the simulator's warning when it gave up waiting
+DIGEST = re.compile(r"command digest ([0-9a-f]{16}) over (\d+) answers")
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class Run:
+    """One roslaunch of the mission on a master of its own."""
+
+    def __init__(self, name, workdir, launch_file, seed, extra_args):
+        self.name = name
+        self.result = os.path.join(workdir, name + ".json")
+        self.log = os.path.join(workdir, name + ".log")
+        port = free_port()
+        env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port, ROS_LOG_DIR=os.path.join(workdir, name))
+        cmd = ["roslaunch", "-p", str(port), launch_file, "headless:=true", "seed:=%d" % seed,
+               "result:=" + self.result] + extra_args
+        with open(self.log, "w") as log:
+            self.process = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+
+    def wait(self, deadline):
+        while self.process.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.2)
+        if self.process.poll() is None:  # too slow: take its whole process group down
+            os.killpg(self.process.pid, signal.SIGINT)
+            try:
+                self.process.wait(15)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.process.pid, signal.SIGKILL)
+                self.process.wait()
+            return False
+        return True
+
+    def log_text(self):
+        with open(self.log, errors="replace") as f:
+            return f.read()
+
+
+class MissionRepeat(unittest.TestCase):
+    def test_same_seed_same_flight(self):
+        seed = rospy.get_param("~seed", 1)
+        launch_file = rospy.get_param("~launch_file")
+        timeout_s = rospy.get_param("~timeout_s", 240.0)
+        extra_args = shlex.split(rospy.get_param("~args", ""))
+        workdir = tempfile.mkdtemp(prefix="imav_mission_repeat_")
+        runs = [Run(name, workdir, launch_file, seed, extra_args) for name in ("first", "second")]
+        deadline = time.monotonic() + timeout_s
+        results, digests = [], []
+        for run in runs:
+            ended = run.wait(deadline)
+            tail = "\n".join(run.log_text().splitlines()[-30:])
+            self.assertTrue(ended, "%s run did not end within %.0f wall s; log %s:\n%s" % (run.name, timeout_s, run.log, tail))
+            self.assertTrue(os.path.exists(run.result), "%s run wrote no result; log %s:\n%s" % (run.name, run.log, tail))
+            self.assertNotIn(LOCKSTEP_BROKEN, run.log_text(), "%s run broke lockstep (see %s)" % (run.name, run.log))
+            with open(run.result) as f:
+                results.append(json.load(f))
+            digests.append(DIGEST.findall(run.log_text()))
+        first, second = ({k: v for k, v in r.items() if k not in WALL_CLOCK_KEYS} for r in results)
+        rospy.loginfo("flights of seed %d: %s", seed, json.dumps({k: v for k, v in first.items() if k != "decisions"}))
+        self.assertTrue(first["success"], "the flight itself failed: %s" % first["reason"])
+        self.assertEqual(first["final_position"], second["final_position"], "final position")
+        self.assertEqual(first["sim_time_s"], second["sim_time_s"], "sim time")
+        self.assertEqual(first["decisions"], second["decisions"], "decisions")
+        self.assertEqual(first, second, "results")
+        for run, digest in zip(runs, digests):
+            self.assertEqual(len(digest), 1, "%s run: no single command digest in %s" % (run.name, run.log))
+        self.assertEqual(digests[0], digests[1], "command digest, answers")
+        shutil.rmtree(workdir)  # kept when the test fails, for the logs
+
+
+if __name__ == "__main__":
+    rospy.init_node("mission_repeat_check")
+    rostest.rosrun("imav_launch", "mission_repeat_check", MissionRepeat)
