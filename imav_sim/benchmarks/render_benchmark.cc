@@ -43,6 +43,8 @@ void RenderFrame(benchmark::State& state, double noise_sigma) {
 void BM_RenderFrameNoNoise(benchmark::State& state) { RenderFrame(state, 0.0); }
 void BM_RenderFrameWithNoise(benchmark::State& state) { RenderFrame(state, 2.0); }
 
+// The remap of a frame with noise sigma state.range(0) grey levels by RemapPath state.range(1)
+// (3 = kAvx512, 2 = kAvx2, 1 = kSsse3, 0 = kScalar; -1 = the one Apply picks on this CPU).
 void BM_DistortionRemap(benchmark::State& state) {
   imav::sim::DistortionMap map;
   std::string error;
@@ -50,19 +52,29 @@ void BM_DistortionRemap(benchmark::State& state) {
     state.SkipWithError(error.c_str());
     return;
   }
+  const auto path = state.range(1) < 0 ? imav::sim::DistortionMap::BestPath()
+                                       : static_cast<imav::sim::RemapPath>(state.range(1));
+  if (!imav::sim::DistortionMap::Supported(path)) {
+    state.SkipWithError("this CPU does not run that remap path");
+    return;
+  }
   std::vector<uint8_t> pinhole(static_cast<size_t>(map.pinhole().width) * map.pinhole().height * 4);
   for (size_t i = 0; i < pinhole.size(); ++i) pinhole[i] = static_cast<uint8_t>(i * 7);
   std::vector<uint8_t> rgb(static_cast<size_t>(map.width()) * map.height() * 3);
   const imav::sim::SensorNoise noise(static_cast<double>(state.range(0)));
+  uint64_t seed = 0;
   for (auto _ : state) {
-    map.Apply(pinhole.data(), state.range(0) > 0 ? &noise : nullptr, 1, rgb.data());
+    map.Apply(pinhole.data(), state.range(0) > 0 ? &noise : nullptr, ++seed, rgb.data(), path);
     benchmark::DoNotOptimize(rgb.data());
   }
 }
 
 BENCHMARK(BM_RenderFrameNoNoise)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_RenderFrameWithNoise)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_DistortionRemap)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_DistortionRemap)
+    ->ArgsProduct({{0, 2}, {-1, 0, 1, 2, 3}})
+    ->ArgNames({"sigma", "path"})
+    ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
 

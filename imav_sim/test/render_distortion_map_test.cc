@@ -2,6 +2,8 @@
 // conventions, and the remap's orientation and interpolation.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "imav_sim/render/distortion_map.h"
 #include "imav_sim/render/sensor_noise.h"
 #include "render_test_util.h"
@@ -85,32 +87,126 @@ TEST_F(DistortionMapTest, RemapInterpolatesBilinearlyFromBottomUpRows) {
   EXPECT_GT(checked, map_.width() * map_.height() * 9 / 10);
 }
 
+// A pinhole view of uniform random bytes for `map`.
+std::vector<uint8_t> RandomPinhole(const DistortionMap& map, uint32_t seed) {
+  std::vector<uint8_t> rgba(static_cast<size_t>(map.pinhole().width) * map.pinhole().height * 4);
+  std::mt19937 random(seed);
+  for (uint8_t& b : rgba) b = static_cast<uint8_t>(random() >> 24);
+  return rgba;
+}
+
+// Every path this CPU runs gives the reference path's bytes: without noise, with noise, with noise
+// strong enough to clamp, for seeds with high bits set; on the shared camera (a multiple of the
+// SIMD width) and on an odd-sized one whose last pixels fall to the scalar tail.
+TEST_F(DistortionMapTest, EveryRemapPathGivesTheScalarPathsBytes) {
+  CameraModel odd = m_.camera;
+  odd.width = 101, odd.height = 37;
+  odd.K(0, 2) = 50.3, odd.K(1, 2) = 18.1;
+  DistortionMap odd_map;
+  std::string error;
+  ASSERT_TRUE(DistortionMap::Build(odd, 1.0, &odd_map, &error)) << error;
+  EXPECT_TRUE(DistortionMap::Supported(DistortionMap::BestPath()));
+  int compared = 0;
+  for (const DistortionMap* map : {&map_, &odd_map}) {
+    const std::vector<uint8_t> pinhole = RandomPinhole(*map, 11);
+    const size_t bytes = static_cast<size_t>(map->width()) * map->height() * 3;
+    for (double sigma : {0.0, 2.0, 40.0}) {
+      const SensorNoise noise(sigma);
+      for (uint64_t seed : {uint64_t{1}, uint64_t{0xF123456789ABCDEFull}}) {
+        // One byte past the image shows a path writing beyond it.
+        std::vector<uint8_t> reference(bytes + 1, 0xA5);
+        map->Apply(pinhole.data(), sigma > 0 ? &noise : nullptr, seed, reference.data(), RemapPath::kScalar);
+        EXPECT_EQ(reference.back(), 0xA5);
+        for (RemapPath path : {RemapPath::kSsse3, RemapPath::kAvx2, RemapPath::kAvx512}) {
+          if (!DistortionMap::Supported(path)) continue;
+          std::vector<uint8_t> out(bytes + 1, 0xA5);
+          map->Apply(pinhole.data(), sigma > 0 ? &noise : nullptr, seed, out.data(), path);
+          EXPECT_EQ(out, reference) << "path " << static_cast<int>(path) << " sigma " << sigma << " seed " << seed;
+          ++compared;
+        }
+      }
+    }
+  }
+  // The build machine runs at least the SSSE3 path (the build's baseline).
+  EXPECT_GE(compared, 12);
+}
+
+// Through Apply (the fastest path) on a flat grey view: each channel's noise has zero mean and the
+// requested variance, and is uncorrelated with the other channels and with the next pixel.
+TEST_F(DistortionMapTest, NoiseIsIndependentBetweenChannelsAndPixels) {
+  const PinholeView& p = map_.pinhole();
+  std::vector<uint8_t> grey(static_cast<size_t>(p.width) * p.height * 4, 128);
+  const SensorNoise noise(5.0);
+  std::vector<uint8_t> rgb(static_cast<size_t>(map_.width()) * map_.height() * 3);
+  map_.Apply(grey.data(), &noise, 2024, rgb.data());
+  const size_t pixels = rgb.size() / 3;
+  auto d = [&](size_t pixel, int c) { return double(rgb[3 * pixel + c]) - 128.0; };
+  // Rounding to whole grey levels adds 1/12 level^2 of variance.
+  const double variance = 25.0 + 1.0 / 12;
+  const double n = static_cast<double>(pixels);
+  for (int c = 0; c < 3; ++c) {
+    double sum = 0, sum2 = 0, next = 0, other = 0;
+    for (size_t i = 0; i < pixels; ++i) {
+      sum += d(i, c), sum2 += d(i, c) * d(i, c), other += d(i, c) * d(i, (c + 1) % 3);
+      if (i + 1 < pixels) next += d(i, c) * d(i + 1, c);
+    }
+    EXPECT_NEAR(sum / n, 0.0, 5 * std::sqrt(variance / n)) << c;
+    EXPECT_NEAR(sum2 / n, variance, 5 * variance * std::sqrt(2.0 / n)) << c;
+    // Correlations of independent samples: zero within 5 standard errors of 1/sqrt(n).
+    EXPECT_NEAR(next / n / variance, 0.0, 5 / std::sqrt(n)) << c;
+    EXPECT_NEAR(other / n / variance, 0.0, 5 / std::sqrt(n)) << c;
+  }
+}
+
 TEST(SensorNoiseTest, SeededGaussianWithTheRequestedSigma) {
   const SensorNoise noise(3.0);
   SensorNoise::Stream stream = noise.Start(42);
   const int n = 300000;
   double sum = 0, sum2 = 0, sum4 = 0;
   std::vector<int32_t> first;
+  // Fractions beyond 1, 2 and 3 sigma, and the lag-one products of each channel and between channels.
+  const double thresholds[3] = {1.0, 2.0, 3.0};
+  double beyond[3] = {0, 0, 0}, lag = 0, across = 0;
+  double previous[3] = {0, 0, 0};
   for (int i = 0; i < n; ++i) {
     int32_t s[4];
     stream.NextTriple(s);
-    for (int32_t x : {s[0], s[1], s[2]}) {
-      const double g = std::ldexp(x, -SensorNoise::kFracBits);
-      sum += g, sum2 += g * g, sum4 += g * g * g * g;
-      if (first.size() < 30) first.push_back(x);
+    double g[3];
+    for (int c = 0; c < 3; ++c) {
+      g[c] = std::ldexp(s[c], -SensorNoise::kFracBits) / 3.0;  // in sigmas
+      sum += g[c], sum2 += g[c] * g[c], sum4 += g[c] * g[c] * g[c] * g[c];
+      for (int k = 0; k < 3; ++k) beyond[k] += std::abs(g[c]) > thresholds[k];
+      if (first.size() < 30) first.push_back(s[c]);
+      lag += g[c] * previous[c];
     }
+    across += g[0] * g[1] + g[1] * g[2];
+    std::copy(g, g + 3, previous);
   }
   const double count = 3.0 * n, var = sum2 / count, kurtosis = sum4 / count / (var * var);
-  EXPECT_NEAR(sum / count, 0.0, 5 * 3.0 / std::sqrt(count));
-  EXPECT_NEAR(var, 9.0, 5 * 9.0 * std::sqrt(2.0 / count));
+  EXPECT_NEAR(sum / count, 0.0, 5 / std::sqrt(count));
+  EXPECT_NEAR(var, 1.0, 5 * std::sqrt(2.0 / count));
   // A Gaussian's kurtosis is 3 (a uniform's 1.8); the 3.7-sigma tail cut lowers it a little.
   EXPECT_NEAR(kurtosis, 3.0, 0.1);
+  // Two-sided Gaussian tail fractions, within 5 standard errors of sampling plus 3 of the table's
+  // 1/4096 probability levels (where a threshold falls between levels, and the variance scaling).
+  for (int k = 0; k < 3; ++k) {
+    const double expected = std::erfc(thresholds[k] / std::sqrt(2.0));
+    EXPECT_NEAR(beyond[k] / count, expected, 5 * std::sqrt(expected * (1 - expected) / count) + 3.0 / 4096)
+        << thresholds[k];
+  }
+  EXPECT_NEAR(lag / count, 0.0, 5 / std::sqrt(count));
+  EXPECT_NEAR(across / (2.0 * n), 0.0, 5 / std::sqrt(2.0 * n));
   SensorNoise::Stream again = noise.Start(42);
   for (size_t i = 0; i < first.size(); i += 3) {
     int32_t s[4];
     again.NextTriple(s);
     EXPECT_EQ(s[0], first[i]);
   }
+  // Counter-based: draw 5 of a stream is the first draw of the stream started 4 steps on.
+  SensorNoise::Stream skipped = noise.Start(42 + 4 * SensorNoise::kIncrement);
+  int32_t s[4];
+  skipped.NextTriple(s);
+  EXPECT_EQ(s[0], first[3 * 4]);
 }
 
 }  // namespace

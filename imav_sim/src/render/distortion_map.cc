@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#ifdef __SSSE3__
-#include <tmmintrin.h>
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
 #endif
 
 namespace imav::sim {
@@ -99,7 +99,8 @@ bool DistortionMap::Build(const CameraModel& camera, double scale, DistortionMap
     if (wy == one) wy = 0, ++iv;
     const int gl_row = p.height - 1 - iv;
     m.taps_[i] = {static_cast<uint32_t>((static_cast<size_t>(gl_row) * p.width + iu) * 4),
-                  {static_cast<uint8_t>(one - wy), static_cast<uint8_t>(wy)}, static_cast<uint16_t>(wx)};
+                  {static_cast<uint8_t>(one - wy), static_cast<uint8_t>(wy)},
+                  {static_cast<uint8_t>(one - wx), static_cast<uint8_t>(wx)}};
   }
   *map = std::move(m);
   return true;
@@ -110,20 +111,20 @@ Eigen::Vector2d DistortionMap::Source(int u, int v) const {
   const size_t texel = t.offset / 4;
   const int iu = static_cast<int>(texel % pinhole_.width);
   const int iv = pinhole_.height - 1 - static_cast<int>(texel / pinhole_.width);
-  return {iu + t.wx / double(1 << kWeightBits), iv + t.vertical[1] / double(1 << kWeightBits)};
+  return {iu + t.horizontal[1] / double(1 << kWeightBits), iv + t.vertical[1] / double(1 << kWeightBits)};
 }
 
 namespace {
 
-constexpr int kOne = 1 << DistortionMap::kWeightBits;
 static_assert(2 * DistortionMap::kWeightBits == SensorNoise::kFracBits, "sample and noise fixed points differ");
+static_assert(3 * SensorNoise::kTableBits <= 64, "a pixel's three noise slices come from one 64-bit draw");
+constexpr int32_t kHalf = 1 << (SensorNoise::kFracBits - 1);
 
 // Output pixels [begin, end): the two texels of the source row pair blended vertically, then
-// horizontally, plus the noise, rounded and clamped.
+// horizontally, plus the noise, rounded and clamped. The reference every other path matches.
 template <bool kNoise>
 void RemapScalar(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t begin,
                  size_t end, SensorNoise::Stream* stream, uint8_t* rgb) {
-  constexpr int32_t kHalf = 1 << (SensorNoise::kFracBits - 1);
   int32_t n[4] = {0, 0, 0, 0};
   for (size_t i = begin; i < end; ++i) {
     const DistortionMapTap t = taps[i];
@@ -133,10 +134,16 @@ void RemapScalar(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const Distort
     for (int c = 0; c < 3; ++c) {
       const int32_t left = a[c] * t.vertical[0] + b[c] * t.vertical[1];
       const int32_t right = a[4 + c] * t.vertical[0] + b[4 + c] * t.vertical[1];
-      const int32_t value = (left * (kOne - t.wx) + right * t.wx + n[c] + kHalf) >> SensorNoise::kFracBits;
+      const int32_t value =
+          (left * t.horizontal[0] + right * t.horizontal[1] + n[c] + kHalf) >> SensorNoise::kFracBits;
       rgb[3 * i + c] = static_cast<uint8_t>(std::clamp(value, 0, 255));
     }
   }
+}
+
+// The noise stream from pixel `begin` on (splitmix64 is counter-based), for the SIMD paths' tails.
+SensorNoise::Stream StreamAt(const SensorNoise* noise, uint64_t seed, size_t begin) {
+  return noise ? noise->Start(seed + begin * SensorNoise::kIncrement) : SensorNoise::Stream::Silent();
 }
 
 #ifdef __SSSE3__
@@ -144,9 +151,9 @@ void RemapScalar(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const Distort
 // byte by byte for pmaddubsw (vertical), regrouped per channel for pmaddwd (horizontal), packed
 // with saturation (the clamp).
 template <bool kNoise>
-void Remap(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t count,
-           SensorNoise::Stream stream, uint8_t* rgb) {
-  const __m128i half = _mm_set1_epi32(1 << (SensorNoise::kFracBits - 1));
+void RemapSsse3(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t count,
+                SensorNoise::Stream stream, uint8_t* rgb) {
+  const __m128i half = _mm_set1_epi32(kHalf);
   const __m128i by_channel = _mm_setr_epi8(0, 1, 8, 9, 2, 3, 10, 11, 4, 5, 12, 13, 6, 7, 14, 15);
   const __m128i drop_alpha = _mm_setr_epi8(0, 1, 2, 4, 5, 6, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1);
   auto load_pairs = [](const uint8_t* p, const uint8_t* q) {  // 8 bytes from each
@@ -154,7 +161,10 @@ void Remap(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMap
                                          reinterpret_cast<const double*>(q)));
   };
   auto horizontal = [&](__m128i vertical, const DistortionMapTap& t) {
-    const int32_t weights = static_cast<int32_t>((uint32_t(t.wx) << 16) | uint32_t(kOne - t.wx));
+    int16_t h[2];
+    for (int k = 0; k < 2; ++k) h[k] = t.horizontal[k];
+    int32_t weights;
+    std::memcpy(&weights, h, 4);
     return _mm_madd_epi16(_mm_shuffle_epi8(vertical, by_channel), _mm_set1_epi32(weights));
   };
   int32_t n[4] = {0, 0, 0, 0};
@@ -183,23 +193,214 @@ void Remap(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMap
   }
   RemapScalar<kNoise>(pinhole_rgba, row_below, taps, i, count, &stream, rgb);
 }
-#else
-template <bool kNoise>
-void Remap(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t count,
-           SensorNoise::Stream stream, uint8_t* rgb) {
-  RemapScalar<kNoise>(pinhole_rgba, row_below, taps, 0, count, &stream, rgb);
+#endif
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define IMAV_AVX2 __attribute__((target("avx2"), always_inline)) inline
+
+// 64-bit lanes times a constant modulo 2^64: written as a vector-extension product so that the
+// AVX-512 caller gets vpmullq and the AVX2 one the compiler's 32-bit product sequence.
+IMAV_AVX2 __m256i MulConstant64(__m256i z, uint64_t c) {
+  using U64x4 = uint64_t __attribute__((vector_size(32)));
+  return reinterpret_cast<__m256i>(reinterpret_cast<U64x4>(z) * c);
 }
+
+// SensorNoise::Stream::NextTriple's splitmix64 mix, four draws at once.
+IMAV_AVX2 __m256i Splitmix64(__m256i z) {
+  z = MulConstant64(_mm256_xor_si256(z, _mm256_srli_epi64(z, 30)), 0xBF58476D1CE4E5B9ull);
+  z = MulConstant64(_mm256_xor_si256(z, _mm256_srli_epi64(z, 27)), 0x94D049BB133111EBull);
+  return _mm256_xor_si256(z, _mm256_srli_epi64(z, 31));
+}
+
+// One pixel per 128-bit half: the upper and lower 16 texel bytes at p and q interleaved for
+// pmaddubsw (vertical), regrouped per channel for pmaddwd (horizontal): r, g, b, alpha sums.
+IMAV_AVX2 __m256i SamplePair(const uint8_t* pinhole_rgba, ptrdiff_t row_below, uint32_t p, uint32_t q,
+                             __m256i vertical, __m256i horizontal) {
+  const __m256i by_channel = _mm256_setr_epi8(0, 1, 8, 9, 2, 3, 10, 11, 4, 5, 12, 13, 6, 7, 14, 15,  //
+                                              0, 1, 8, 9, 2, 3, 10, 11, 4, 5, 12, 13, 6, 7, 14, 15);
+  auto load = [](const uint8_t* a) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(a)); };
+  const uint8_t* pu = pinhole_rgba + p;
+  const uint8_t* qu = pinhole_rgba + q;
+  const __m256i upper = _mm256_inserti128_si256(_mm256_castsi128_si256(load(pu)), load(qu), 1);
+  const __m256i lower =
+      _mm256_inserti128_si256(_mm256_castsi128_si256(load(pu + row_below)), load(qu + row_below), 1);
+  const __m256i rows = _mm256_maddubs_epi16(_mm256_unpacklo_epi8(upper, lower), vertical);
+  return _mm256_madd_epi16(_mm256_shuffle_epi8(rows, by_channel), horizontal);
+}
+
+// The noise of four pixels (draws in `state`) as table samples for r, g, b and a spare lane:
+// pixels 0 and 2 of the draws into `first`, 1 and 3 into `second`.
+IMAV_AVX2 void GatherNoise(const int32_t* table, __m256i state, __m256i* first, __m256i* second) {
+  const __m256i slice = _mm256_set1_epi64x(0xfff), slice1 = _mm256_set1_epi64x(0xfff00000000ll);
+  const __m256i z = Splitmix64(state);
+  const __m256i slices01 =
+      _mm256_or_si256(_mm256_and_si256(z, slice), _mm256_and_si256(_mm256_slli_epi64(z, 20), slice1));
+  const __m256i slices2 = _mm256_and_si256(_mm256_srli_epi64(z, 24), slice);
+  *first = _mm256_i32gather_epi32(table, _mm256_unpacklo_epi64(slices01, slices2), 4);
+  *second = _mm256_i32gather_epi32(table, _mm256_unpackhi_epi64(slices01, slices2), 4);
+}
+
+// Eight pixels an iteration, one per 128-bit half of four registers: a = (i, i+4), b = (i+1, i+5),
+// c = (i+2, i+6), d = (i+3, i+7), so that two packs put pixels i..i+3 in the low half and i+4..i+7
+// in the high one. Per pixel: its upper and lower 16 texel bytes interleaved for pmaddubsw
+// (vertical), regrouped per channel for pmaddwd (horizontal), the weights shuffled out of the
+// taps; the noise draws of a pair of pixels gathered from the table with one vpgatherdd.
+template <bool kNoise>
+IMAV_AVX2 void RemapEightWide(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps,
+                              size_t count, const SensorNoise* noise, uint64_t seed, uint8_t* rgb) {
+  static_assert(sizeof(DistortionMapTap) == 8, "the weight shuffles assume 8-byte taps");
+  const __m256i half = _mm256_set1_epi32(kHalf);
+  const __m256i drop_alpha = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1,  //
+                                              0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+  const __m256i join_halves = _mm256_setr_epi32(0, 1, 2, 4, 5, 6, 3, 7);
+  // The vertical byte pair and the zero-extended horizontal weights of the first (0) or the
+  // second (1) tap in each half.
+  const __m256i vertical0 = _mm256_set1_epi16(0x0504), vertical1 = _mm256_set1_epi16(0x0d0c);
+  const __m256i horizontal0 = _mm256_set1_epi32(static_cast<int32_t>(0x80078006u));
+  const __m256i horizontal1 = _mm256_set1_epi32(static_cast<int32_t>(0x800f800eu));
+  const int32_t* table = kNoise ? noise->table() : nullptr;
+  const uint64_t step = SensorNoise::kIncrement;
+  // Draw k + 1 of the stream is pixel k's: the states of pixels (i, i+1, i+4, i+5) and (i+2, i+3,
+  // i+6, i+7).
+  auto state = [&](uint64_t draw) { return static_cast<int64_t>(seed + draw * step); };
+  __m256i state_ab = _mm256_setr_epi64x(state(1), state(2), state(5), state(6));
+  __m256i state_cd = _mm256_add_epi64(state_ab, _mm256_set1_epi64x(static_cast<int64_t>(2 * step)));
+  const __m256i advance = _mm256_set1_epi64x(static_cast<int64_t>(8 * step));
+  size_t i = 0;
+  // Stores write 32 bytes for 24: stop while three more pixels remain so they stay in the image.
+  for (; i + 11 <= count; i += 8) {
+    const DistortionMapTap* t = taps + i;
+    const __m256i taps04 = _mm256_inserti128_si256(
+        _mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t))),
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(t + 4)), 1);
+    const __m256i taps26 = _mm256_inserti128_si256(
+        _mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t + 2))),
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(t + 6)), 1);
+    __m256i a = SamplePair(pinhole_rgba, row_below, t[0].offset, t[4].offset,
+                           _mm256_shuffle_epi8(taps04, vertical0), _mm256_shuffle_epi8(taps04, horizontal0));
+    __m256i b = SamplePair(pinhole_rgba, row_below, t[1].offset, t[5].offset,
+                           _mm256_shuffle_epi8(taps04, vertical1), _mm256_shuffle_epi8(taps04, horizontal1));
+    __m256i c = SamplePair(pinhole_rgba, row_below, t[2].offset, t[6].offset,
+                           _mm256_shuffle_epi8(taps26, vertical0), _mm256_shuffle_epi8(taps26, horizontal0));
+    __m256i d = SamplePair(pinhole_rgba, row_below, t[3].offset, t[7].offset,
+                           _mm256_shuffle_epi8(taps26, vertical1), _mm256_shuffle_epi8(taps26, horizontal1));
+    if (kNoise) {
+      __m256i na, nb, nc, nd;
+      GatherNoise(table, state_ab, &na, &nb);
+      GatherNoise(table, state_cd, &nc, &nd);
+      state_ab = _mm256_add_epi64(state_ab, advance);
+      state_cd = _mm256_add_epi64(state_cd, advance);
+      a = _mm256_add_epi32(a, na), b = _mm256_add_epi32(b, nb);
+      c = _mm256_add_epi32(c, nc), d = _mm256_add_epi32(d, nd);
+    }
+    a = _mm256_srai_epi32(_mm256_add_epi32(a, half), SensorNoise::kFracBits);
+    b = _mm256_srai_epi32(_mm256_add_epi32(b, half), SensorNoise::kFracBits);
+    c = _mm256_srai_epi32(_mm256_add_epi32(c, half), SensorNoise::kFracBits);
+    d = _mm256_srai_epi32(_mm256_add_epi32(d, half), SensorNoise::kFracBits);
+    const __m256i bytes = _mm256_packus_epi16(_mm256_packs_epi32(a, b), _mm256_packs_epi32(c, d));
+    const __m256i packed = _mm256_permutevar8x32_epi32(_mm256_shuffle_epi8(bytes, drop_alpha), join_halves);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(rgb + 3 * i), packed);
+  }
+  SensorNoise::Stream stream = StreamAt(noise, seed, i);
+  RemapScalar<kNoise>(pinhole_rgba, row_below, taps, i, count, &stream, rgb);
+}
+
+// The eight-wide remap compiled for AVX2, and again with AVX-512 (VL, DQ) for vpmullq and the
+// extra registers: the same instructions' arithmetic, so the same bytes.
+template <bool kNoise>
+__attribute__((target("avx2"))) void RemapAvx2(const uint8_t* pinhole_rgba, ptrdiff_t row_below,
+                                               const DistortionMapTap* taps, size_t count,
+                                               const SensorNoise* noise, uint64_t seed, uint8_t* rgb) {
+  RemapEightWide<kNoise>(pinhole_rgba, row_below, taps, count, noise, seed, rgb);
+}
+template <bool kNoise>
+__attribute__((target("avx2,avx512f,avx512vl,avx512dq,avx512bw"))) void RemapAvx512(
+    const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t count,
+    const SensorNoise* noise, uint64_t seed, uint8_t* rgb) {
+  RemapEightWide<kNoise>(pinhole_rgba, row_below, taps, count, noise, seed, rgb);
+}
+#undef IMAV_AVX2
 #endif
 
 }  // namespace
 
-void DistortionMap::Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise, uint64_t noise_seed,
-                          uint8_t* rgb) const {
+bool DistortionMap::Supported(RemapPath path) {
+  switch (path) {
+    case RemapPath::kScalar:
+      return true;
+    case RemapPath::kSsse3:
+#ifdef __SSSE3__
+      return __builtin_cpu_supports("ssse3");
+#else
+      return false;
+#endif
+    case RemapPath::kAvx2:
+#if defined(__x86_64__) && defined(__GNUC__)
+      return __builtin_cpu_supports("avx2");
+#else
+      return false;
+#endif
+    case RemapPath::kAvx512:
+#if defined(__x86_64__) && defined(__GNUC__)
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f") &&
+             __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq") &&
+             __builtin_cpu_supports("avx512bw");
+#else
+      return false;
+#endif
+  }
+  return false;
+}
+
+RemapPath DistortionMap::BestPath() {
+  static const RemapPath best = [] {
+    for (RemapPath p : {RemapPath::kAvx512, RemapPath::kAvx2, RemapPath::kSsse3}) {
+      if (Supported(p)) return p;
+    }
+    return RemapPath::kScalar;
+  }();
+  return best;
+}
+
+void DistortionMap::Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise, uint64_t noise_seed, uint8_t* rgb,
+                          RemapPath path) const {
   const ptrdiff_t row_below = -static_cast<ptrdiff_t>(pinhole_.width) * 4;  // GL rows are bottom-up
-  if (noise) {
-    Remap<true>(pinhole_rgba, row_below, taps_.data(), taps_.size(), noise->Start(noise_seed), rgb);
-  } else {
-    Remap<false>(pinhole_rgba, row_below, taps_.data(), taps_.size(), SensorNoise::Stream::Silent(), rgb);
+  const Tap* taps = taps_.data();
+  const size_t count = taps_.size();
+  switch (path) {
+#if defined(__x86_64__) && defined(__GNUC__)
+    case RemapPath::kAvx512:
+      if (noise) {
+        RemapAvx512<true>(pinhole_rgba, row_below, taps, count, noise, noise_seed, rgb);
+      } else {
+        RemapAvx512<false>(pinhole_rgba, row_below, taps, count, nullptr, noise_seed, rgb);
+      }
+      return;
+    case RemapPath::kAvx2:
+      if (noise) {
+        RemapAvx2<true>(pinhole_rgba, row_below, taps, count, noise, noise_seed, rgb);
+      } else {
+        RemapAvx2<false>(pinhole_rgba, row_below, taps, count, nullptr, noise_seed, rgb);
+      }
+      return;
+#endif
+#ifdef __SSSE3__
+    case RemapPath::kSsse3:
+      if (noise) {
+        RemapSsse3<true>(pinhole_rgba, row_below, taps, count, noise->Start(noise_seed), rgb);
+      } else {
+        RemapSsse3<false>(pinhole_rgba, row_below, taps, count, SensorNoise::Stream::Silent(), rgb);
+      }
+      return;
+#endif
+    default: {
+      SensorNoise::Stream stream = StreamAt(noise, noise_seed, 0);
+      if (noise) {
+        RemapScalar<true>(pinhole_rgba, row_below, taps, 0, count, &stream, rgb);
+      } else {
+        RemapScalar<false>(pinhole_rgba, row_below, taps, 0, count, &stream, rgb);
+      }
+    }
   }
 }
 

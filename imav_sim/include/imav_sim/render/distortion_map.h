@@ -27,12 +27,17 @@ struct PinholeView {
 Eigen::Matrix4d OpticalToClip(const PinholeView& view, double near);
 
 // Where one output pixel samples: the upper-left texel and the bilinear weights, in 1/64 pixel
-// (DistortionMap::kWeightBits): positions to 1/128 pixel, and byte-sized weights for pmaddubsw.
+// (DistortionMap::kWeightBits): positions to 1/128 pixel, and byte-sized weights laid out as the
+// SIMD paths broadcast them (pmaddubsw pairs for the rows, zero-extended words for the columns).
 struct DistortionMapTap {
-  uint32_t offset;   // byte offset of the upper-left source texel in the bottom-up RGBA buffer
-  uint8_t vertical[2];  // weights of the upper and the lower texel row, summing to 64
-  uint16_t wx;          // weight of the right texel column (the left one's is 64 - wx)
+  uint32_t offset;        // byte offset of the upper-left source texel in the bottom-up RGBA buffer
+  uint8_t vertical[2];    // weights of the upper and the lower texel row, summing to 64
+  uint8_t horizontal[2];  // weights of the left and the right texel column, summing to 64
 };
+
+// The remap's implementations. Each gives the same bytes as kScalar (the reference) for the same
+// input and seed; DistortionMap::Apply runs the fastest one this CPU has.
+enum class RemapPath { kScalar, kSsse3, kAvx2, kAvx512 };
 
 class DistortionMap {
  public:
@@ -51,7 +56,16 @@ class DistortionMap {
   // rounded and clamped, into `rgb` (width() x height() x 3, rows top-down). Integer arithmetic
   // throughout (6 fractional bits after the vertical blend, 12, the noise's, after the horizontal
   // one), so every build gives the same bytes.
-  void Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise, uint64_t noise_seed, uint8_t* rgb) const;
+  void Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise, uint64_t noise_seed, uint8_t* rgb) const {
+    Apply(pinhole_rgba, noise, noise_seed, rgb, BestPath());
+  }
+  // The same with a chosen implementation, which must be Supported (for tests and benchmarks).
+  void Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise, uint64_t noise_seed, uint8_t* rgb,
+             RemapPath path) const;
+
+  // Whether this CPU runs `path`, and the fastest path it runs (looked up once).
+  static bool Supported(RemapPath path);
+  static RemapPath BestPath();
 
   // Where output pixel (u, v) samples the pinhole view, in pinhole pixels (for tests).
   Eigen::Vector2d Source(int u, int v) const;
