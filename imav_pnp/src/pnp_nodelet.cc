@@ -200,7 +200,9 @@ class PnpNodelet : public nodelet::Nodelet {
     PnpProblem problem;
     {
       std::lock_guard<std::mutex> lock(camera_mutex_);
-      if (!have_camera_) {
+      // With no points the camera does not matter (and the first image's detections may come
+      // before or after the first camera_info: the frame must say the same either way).
+      if (!have_camera_ && !points.object_points.empty()) {
         common_failure = camera_problem_.empty() ? std::string("no camera_info on ") + topics::kFrontCameraInfo + " yet"
                                                  : camera_problem_;
       }
