@@ -1,11 +1,19 @@
 <launch>
   <!-- Whole-process real-time factor of the simulator nodelet: free running as fast as possible,
-       camera at 30 Hz, one subscriber (imav_sim_topic_probe, its own process) to every topic.
-       roslaunch imav_sim sim_rtf.launch   (ends when the probe has seen sim_seconds) -->
+       camera at 30 Hz, one subscriber (the imav_sim/TopicProbe nodelet) to every topic.
+         roslaunch imav_sim sim_rtf.launch            (ends when the probe has seen sim_seconds)
+       in_process:=true (default) loads the probe into the simulator's manager, zero-copy as the
+       stack's own nodelets; false runs it standalone, so every message is serialised to it as to
+       rosbag or rviz. one_core:=true (default) pins the manager to CPU 0 and has llvmpipe draw in
+       the simulator's thread. -->
   <arg name="sim_seconds" default="20"/>
   <arg name="render" default="true" doc="false: no images, the rest of the simulator alone"/>
+  <arg name="in_process" default="true"/>
+  <arg name="one_core" default="true"/>
   <param name="/use_sim_time" value="true"/>
-  <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen">
+  <env if="$(arg one_core)" name="LP_NUM_THREADS" value="0"/>
+  <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="true"
+        launch-prefix="$(eval 'taskset -c 0' if one_core else '')">
     <param name="num_worker_threads" value="1"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="simulator" args="load imav_sim/Simulator manager" output="log">
@@ -16,7 +24,8 @@
     <param name="real_time_factor" value="0.0"/>
     <param name="render" value="$(arg render)"/>
   </node>
-  <node pkg="imav_sim" type="imav_sim_topic_probe" name="probe" output="screen" required="true">
+  <node pkg="nodelet" type="nodelet" name="probe" output="screen" required="true"
+        args="$(eval 'load imav_sim/TopicProbe manager' if in_process else 'standalone imav_sim/TopicProbe')">
     <param name="sim_seconds" value="$(arg sim_seconds)"/>
   </node>
 </launch>

@@ -54,9 +54,10 @@ add_executable(imav_sim_rtf benchmarks/sim_rtf_main.cc)
 target_link_libraries(imav_sim_rtf imav_sim imav_sim_render)
 imav_strict(imav_sim_rtf)
 
-# The nodelet's real-time factor with one subscriber to every topic: benchmarks/sim_rtf.launch.
-add_executable(imav_sim_topic_probe benchmarks/sim_topic_probe.cc)
-target_include_directories(imav_sim_topic_probe PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(imav_sim_topic_probe imav_common ${catkin_LIBRARIES})
-add_dependencies(imav_sim_topic_probe ${catkin_EXPORTED_TARGETS})
-imav_strict(imav_sim_topic_probe)
+# The nodelet's real-time factor with one subscriber to every topic (benchmarks/sim_rtf.launch):
+# a benchmark-only nodelet, loaded beside the simulator or standalone.
+add_library(imav_sim_probe_nodelet benchmarks/topic_probe_nodelet.cc)
+target_include_directories(imav_sim_probe_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(imav_sim_probe_nodelet imav_common ${catkin_LIBRARIES})
+add_dependencies(imav_sim_probe_nodelet ${catkin_EXPORTED_TARGETS})
+imav_strict(imav_sim_probe_nodelet)
