@@ -23,10 +23,9 @@
 #include <imav_msgs/Collision.h>
 #include <imav_msgs/SimTick.h>
 #include <nodelet/nodelet.h>
+#include <ros/callback_queue_interface.h>
 #include <ros/ros.h>
 #include <std_msgs/Empty.h>
-
-#include <ros/callback_queue_interface.h>
 
 #include <boost/make_shared.hpp>
 #include <cmath>
