@@ -198,11 +198,12 @@ void RemapSsse3(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const Distorti
 #if defined(__x86_64__) && defined(__GNUC__)
 #define IMAV_AVX2 __attribute__((target("avx2"), always_inline)) inline
 
-// 64-bit lanes times a constant modulo 2^64: written as a vector-extension product so that the
-// AVX-512 caller gets vpmullq and the AVX2 one the compiler's 32-bit product sequence.
+// 64-bit lanes times a constant modulo 2^64 from 32-bit products (AVX2 has no 64-bit multiply).
 IMAV_AVX2 __m256i MulConstant64(__m256i z, uint64_t c) {
-  using U64x4 = uint64_t __attribute__((vector_size(32)));
-  return reinterpret_cast<__m256i>(reinterpret_cast<U64x4>(z) * c);
+  const __m256i lo = _mm256_set1_epi64x(static_cast<int64_t>(c & 0xffffffffu));
+  const __m256i hi = _mm256_set1_epi64x(static_cast<int64_t>(c >> 32));
+  const __m256i cross = _mm256_add_epi64(_mm256_mul_epu32(_mm256_srli_epi64(z, 32), lo), _mm256_mul_epu32(z, hi));
+  return _mm256_add_epi64(_mm256_mul_epu32(z, lo), _mm256_slli_epi64(cross, 32));
 }
 
 // SensorNoise::Stream::NextTriple's splitmix64 mix, four draws at once.
@@ -228,26 +229,68 @@ IMAV_AVX2 __m256i SamplePair(const uint8_t* pinhole_rgba, ptrdiff_t row_below, u
   return _mm256_madd_epi16(_mm256_shuffle_epi8(rows, by_channel), horizontal);
 }
 
-// The noise of four pixels (draws in `state`) as table samples for r, g, b and a spare lane:
-// pixels 0 and 2 of the draws into `first`, 1 and 3 into `second`.
-IMAV_AVX2 void GatherNoise(const int32_t* table, __m256i state, __m256i* first, __m256i* second) {
+// The noise is drawn ahead in blocks of kNoiseGroups groups of eight pixels i..i+7, each group as
+// four registers of two pixels (r, g, b and a spare lane per half) in the order the remap adds
+// them: (i, i+4), (i+2, i+6), (i+1, i+5), (i+3, i+7). Pixel k's draw is draw k + 1 of the stream.
+constexpr size_t kNoiseGroups = 32;
+using NoiseDraw = void (*)(const int32_t* table, uint64_t seed, size_t first_pixel, size_t groups, __m256i* out);
+
+__attribute__((target("avx2"))) void DrawNoiseAvx2(const int32_t* table, uint64_t seed, size_t first_pixel,
+                                                   size_t groups, __m256i* out) {
+  auto state = [&](uint64_t pixel) {
+    return static_cast<int64_t>(seed + (first_pixel + pixel + 1) * SensorNoise::kIncrement);
+  };
+  __m256i ab = _mm256_setr_epi64x(state(0), state(1), state(4), state(5));
+  __m256i cd = _mm256_setr_epi64x(state(2), state(3), state(6), state(7));
+  const __m256i advance = _mm256_set1_epi64x(static_cast<int64_t>(8 * SensorNoise::kIncrement));
   const __m256i slice = _mm256_set1_epi64x(0xfff), slice1 = _mm256_set1_epi64x(0xfff00000000ll);
-  const __m256i z = Splitmix64(state);
-  const __m256i slices01 =
-      _mm256_or_si256(_mm256_and_si256(z, slice), _mm256_and_si256(_mm256_slli_epi64(z, 20), slice1));
-  const __m256i slices2 = _mm256_and_si256(_mm256_srli_epi64(z, 24), slice);
-  *first = _mm256_i32gather_epi32(table, _mm256_unpacklo_epi64(slices01, slices2), 4);
-  *second = _mm256_i32gather_epi32(table, _mm256_unpackhi_epi64(slices01, slices2), 4);
+  for (size_t g = 0; g < groups; ++g, out += 4) {
+    for (int k = 0; k < 2; ++k) {
+      const __m256i z = Splitmix64(k == 0 ? ab : cd);
+      const __m256i slices01 =
+          _mm256_or_si256(_mm256_and_si256(z, slice), _mm256_and_si256(_mm256_slli_epi64(z, 20), slice1));
+      const __m256i slices2 = _mm256_and_si256(_mm256_srli_epi64(z, 24), slice);
+      out[k] = _mm256_i32gather_epi32(table, _mm256_unpacklo_epi64(slices01, slices2), 4);
+      out[2 + k] = _mm256_i32gather_epi32(table, _mm256_unpackhi_epi64(slices01, slices2), 4);
+    }
+    ab = _mm256_add_epi64(ab, advance);
+    cd = _mm256_add_epi64(cd, advance);
+  }
+}
+
+// The same draws eight at a time with vpmullq and 16-lane gathers: draws of pixels (i, i+1, i+4,
+// i+5, i+2, i+3, i+6, i+7), so that the 128-bit-lane unpacks give (i, i+4, i+2, i+6) and
+// (i+1, i+5, i+3, i+7). Vector-extension arithmetic: GCC 12's AVX-512 shift, unpack and
+// gather intrinsics trip its own -Wmaybe-uninitialized.
+__attribute__((target("avx2,avx512f,avx512dq"))) void DrawNoiseAvx512(
+    const int32_t* table, uint64_t seed, size_t first_pixel, size_t groups, __m256i* out) {
+  using U64x8 = uint64_t __attribute__((vector_size(64)));
+  auto state = [&](uint64_t pixel) { return seed + (first_pixel + pixel + 1) * SensorNoise::kIncrement; };
+  U64x8 s = {state(0), state(1), state(4), state(5), state(2), state(3), state(6), state(7)};
+  const __m512i zero = _mm512_setzero_si512();
+  for (size_t g = 0; g < groups; ++g, out += 4) {
+    U64x8 z = (s ^ (s >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    const U64x8 slices01 = (z & 0xfff) | ((z << 20) & 0xfff00000000ull), slices2 = (z >> 24) & 0xfff;
+    // unpacklo_epi64 and unpackhi_epi64: pixel by pixel, slices 0 and 1, then 2 and a zero.
+    const auto first = reinterpret_cast<__m512i>(__builtin_shuffle(slices01, slices2, U64x8{0, 8, 2, 10, 4, 12, 6, 14}));
+    const auto second = reinterpret_cast<__m512i>(__builtin_shuffle(slices01, slices2, U64x8{1, 9, 3, 11, 5, 13, 7, 15}));
+    _mm512_storeu_si512(out, _mm512_mask_i32gather_epi32(zero, 0xffff, first, table, 4));
+    _mm512_storeu_si512(out + 2, _mm512_mask_i32gather_epi32(zero, 0xffff, second, table, 4));
+    s += 8 * SensorNoise::kIncrement;
+  }
 }
 
 // Eight pixels an iteration, one per 128-bit half of four registers: a = (i, i+4), b = (i+1, i+5),
 // c = (i+2, i+6), d = (i+3, i+7), so that two packs put pixels i..i+3 in the low half and i+4..i+7
 // in the high one. Per pixel: its upper and lower 16 texel bytes interleaved for pmaddubsw
 // (vertical), regrouped per channel for pmaddwd (horizontal), the weights shuffled out of the
-// taps; the noise draws of a pair of pixels gathered from the table with one vpgatherdd.
+// taps; the noise from blocks that `draw` fills ahead.
 template <bool kNoise>
-IMAV_AVX2 void RemapEightWide(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps,
-                              size_t count, const SensorNoise* noise, uint64_t seed, uint8_t* rgb) {
+__attribute__((target("avx2"))) void RemapAvx2(const uint8_t* pinhole_rgba, ptrdiff_t row_below,
+                                               const DistortionMapTap* taps, size_t count, const SensorNoise* noise,
+                                               uint64_t seed, NoiseDraw draw, uint8_t* rgb) {
   static_assert(sizeof(DistortionMapTap) == 8, "the weight shuffles assume 8-byte taps");
   const __m256i half = _mm256_set1_epi32(kHalf);
   const __m256i drop_alpha = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1,  //
@@ -258,17 +301,12 @@ IMAV_AVX2 void RemapEightWide(const uint8_t* pinhole_rgba, ptrdiff_t row_below, 
   const __m256i vertical0 = _mm256_set1_epi16(0x0504), vertical1 = _mm256_set1_epi16(0x0d0c);
   const __m256i horizontal0 = _mm256_set1_epi32(static_cast<int32_t>(0x80078006u));
   const __m256i horizontal1 = _mm256_set1_epi32(static_cast<int32_t>(0x800f800eu));
-  const int32_t* table = kNoise ? noise->table() : nullptr;
-  const uint64_t step = SensorNoise::kIncrement;
-  // Draw k + 1 of the stream is pixel k's: the states of pixels (i, i+1, i+4, i+5) and (i+2, i+3,
-  // i+6, i+7).
-  auto state = [&](uint64_t draw) { return static_cast<int64_t>(seed + draw * step); };
-  __m256i state_ab = _mm256_setr_epi64x(state(1), state(2), state(5), state(6));
-  __m256i state_cd = _mm256_add_epi64(state_ab, _mm256_set1_epi64x(static_cast<int64_t>(2 * step)));
-  const __m256i advance = _mm256_set1_epi64x(static_cast<int64_t>(8 * step));
+  __m256i noise_block[4 * kNoiseGroups];
   size_t i = 0;
   // Stores write 32 bytes for 24: stop while three more pixels remain so they stay in the image.
   for (; i + 11 <= count; i += 8) {
+    const size_t group = (i / 8) % kNoiseGroups;
+    if (kNoise && group == 0) draw(noise->table(), seed, i, std::min(kNoiseGroups, (count - i) / 8), noise_block);
     const DistortionMapTap* t = taps + i;
     const __m256i taps04 = _mm256_inserti128_si256(
         _mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t))),
@@ -285,13 +323,9 @@ IMAV_AVX2 void RemapEightWide(const uint8_t* pinhole_rgba, ptrdiff_t row_below, 
     __m256i d = SamplePair(pinhole_rgba, row_below, t[3].offset, t[7].offset,
                            _mm256_shuffle_epi8(taps26, vertical1), _mm256_shuffle_epi8(taps26, horizontal1));
     if (kNoise) {
-      __m256i na, nb, nc, nd;
-      GatherNoise(table, state_ab, &na, &nb);
-      GatherNoise(table, state_cd, &nc, &nd);
-      state_ab = _mm256_add_epi64(state_ab, advance);
-      state_cd = _mm256_add_epi64(state_cd, advance);
-      a = _mm256_add_epi32(a, na), b = _mm256_add_epi32(b, nb);
-      c = _mm256_add_epi32(c, nc), d = _mm256_add_epi32(d, nd);
+      const __m256i* n = noise_block + 4 * group;
+      a = _mm256_add_epi32(a, n[0]), c = _mm256_add_epi32(c, n[1]);
+      b = _mm256_add_epi32(b, n[2]), d = _mm256_add_epi32(d, n[3]);
     }
     a = _mm256_srai_epi32(_mm256_add_epi32(a, half), SensorNoise::kFracBits);
     b = _mm256_srai_epi32(_mm256_add_epi32(b, half), SensorNoise::kFracBits);
@@ -303,21 +337,6 @@ IMAV_AVX2 void RemapEightWide(const uint8_t* pinhole_rgba, ptrdiff_t row_below, 
   }
   SensorNoise::Stream stream = StreamAt(noise, seed, i);
   RemapScalar<kNoise>(pinhole_rgba, row_below, taps, i, count, &stream, rgb);
-}
-
-// The eight-wide remap compiled for AVX2, and again with AVX-512 (VL, DQ) for vpmullq and the
-// extra registers: the same instructions' arithmetic, so the same bytes.
-template <bool kNoise>
-__attribute__((target("avx2"))) void RemapAvx2(const uint8_t* pinhole_rgba, ptrdiff_t row_below,
-                                               const DistortionMapTap* taps, size_t count,
-                                               const SensorNoise* noise, uint64_t seed, uint8_t* rgb) {
-  RemapEightWide<kNoise>(pinhole_rgba, row_below, taps, count, noise, seed, rgb);
-}
-template <bool kNoise>
-__attribute__((target("avx2,avx512f,avx512vl,avx512dq,avx512bw"))) void RemapAvx512(
-    const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t count,
-    const SensorNoise* noise, uint64_t seed, uint8_t* rgb) {
-  RemapEightWide<kNoise>(pinhole_rgba, row_below, taps, count, noise, seed, rgb);
 }
 #undef IMAV_AVX2
 #endif
@@ -343,8 +362,7 @@ bool DistortionMap::Supported(RemapPath path) {
     case RemapPath::kAvx512:
 #if defined(__x86_64__) && defined(__GNUC__)
       return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f") &&
-             __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq") &&
-             __builtin_cpu_supports("avx512bw");
+             __builtin_cpu_supports("avx512dq");
 #else
       return false;
 #endif
@@ -370,17 +388,12 @@ void DistortionMap::Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise,
   switch (path) {
 #if defined(__x86_64__) && defined(__GNUC__)
     case RemapPath::kAvx512:
-      if (noise) {
-        RemapAvx512<true>(pinhole_rgba, row_below, taps, count, noise, noise_seed, rgb);
-      } else {
-        RemapAvx512<false>(pinhole_rgba, row_below, taps, count, nullptr, noise_seed, rgb);
-      }
-      return;
     case RemapPath::kAvx2:
       if (noise) {
-        RemapAvx2<true>(pinhole_rgba, row_below, taps, count, noise, noise_seed, rgb);
+        RemapAvx2<true>(pinhole_rgba, row_below, taps, count, noise, noise_seed,
+                        path == RemapPath::kAvx512 ? DrawNoiseAvx512 : DrawNoiseAvx2, rgb);
       } else {
-        RemapAvx2<false>(pinhole_rgba, row_below, taps, count, nullptr, noise_seed, rgb);
+        RemapAvx2<false>(pinhole_rgba, row_below, taps, count, nullptr, noise_seed, nullptr, rgb);
       }
       return;
 #endif

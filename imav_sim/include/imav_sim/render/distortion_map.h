@@ -35,8 +35,10 @@ struct DistortionMapTap {
   uint8_t horizontal[2];  // weights of the left and the right texel column, summing to 64
 };
 
-// The remap's implementations. Each gives the same bytes as kScalar (the reference) for the same
-// input and seed; DistortionMap::Apply runs the fastest one this CPU has.
+// The remap's implementations, each giving the same bytes as kScalar (the reference) for the same
+// input and seed: kSsse3 two pixels at a time (the build's baseline), kAvx2 eight with gathered
+// noise, kAvx512 the same with the noise drawn eight at a time by vpmullq and 16-lane gathers.
+// DistortionMap::Apply runs the fastest one this CPU has.
 enum class RemapPath { kScalar, kSsse3, kAvx2, kAvx512 };
 
 class DistortionMap {
