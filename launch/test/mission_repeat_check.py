@@ -49,17 +49,23 @@ class Run:
             self.process = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
 
     def wait(self, deadline):
+        """True when the launch ended by itself before the deadline; else it is stopped."""
         while self.process.poll() is None and time.monotonic() < deadline:
             time.sleep(0.2)
-        if self.process.poll() is None:  # too slow: take its whole process group down
-            os.killpg(self.process.pid, signal.SIGINT)
-            try:
-                self.process.wait(15)
-            except subprocess.TimeoutExpired:
-                os.killpg(self.process.pid, signal.SIGKILL)
-                self.process.wait()
-            return False
-        return True
+        ended = self.process.poll() is not None
+        self.stop()
+        return ended
+
+    def stop(self):
+        """Takes the launch's whole process group down if it still runs."""
+        if self.process.poll() is not None:
+            return
+        os.killpg(self.process.pid, signal.SIGINT)
+        try:
+            self.process.wait(15)
+        except subprocess.TimeoutExpired:
+            os.killpg(self.process.pid, signal.SIGKILL)
+            self.process.wait()
 
     def log_text(self):
         with open(self.log, errors="replace") as f:
@@ -74,6 +80,8 @@ class MissionRepeat(unittest.TestCase):
         extra_args = shlex.split(rospy.get_param("~args", ""))
         workdir = tempfile.mkdtemp(prefix="imav_mission_repeat_")
         runs = [Run(name, workdir, launch_file, seed, extra_args) for name in ("first", "second")]
+        for run in runs:
+            self.addCleanup(run.stop)  # no launch outlives a failed assertion
         deadline = time.monotonic() + timeout_s
         results, digests = [], []
         for run in runs:
@@ -87,7 +95,6 @@ class MissionRepeat(unittest.TestCase):
             digests.append(DIGEST.findall(run.log_text()))
         first, second = ({k: v for k, v in r.items() if k not in WALL_CLOCK_KEYS} for r in results)
         rospy.loginfo("flights of seed %d: %s", seed, json.dumps({k: v for k, v in first.items() if k != "decisions"}))
-        self.assertTrue(first["success"], "the flight itself failed: %s" % first["reason"])
         self.assertEqual(first["final_position"], second["final_position"], "final position")
         self.assertEqual(first["sim_time_s"], second["sim_time_s"], "sim time")
         self.assertEqual(first["decisions"], second["decisions"], "decisions")
@@ -95,6 +102,8 @@ class MissionRepeat(unittest.TestCase):
         for run, digest in zip(runs, digests):
             self.assertEqual(len(digest), 1, "%s run: no single command digest in %s" % (run.name, run.log))
         self.assertEqual(digests[0], digests[1], "command digest, answers")
+        # A whole flight, so that every stage of the mission is compared.
+        self.assertTrue(first["success"], "the flight itself failed: %s" % first["reason"])
         shutil.rmtree(workdir)  # kept when the test fails, for the logs
 
 
