@@ -206,8 +206,9 @@ class SimulatorNodelet : public nodelet::Nodelet {
     }
   }
 
-  // Lockstep: waits (wall clock, bounded) until the expected listeners (the mission, and a recorder when
-  // one is asked for) subscribe to the ticks, so the first periods are neither lost nor unrecorded.
+  // Lockstep: waits (wall clock, bounded) until the expected listeners (tick_subscribers: the
+  // mission, which subscribes once the pipeline is ready) subscribe to the ticks, so no period is
+  // lost. Not a recorder using sim time: it subscribes only once /clock is past zero.
   void WaitForTickSubscribers() {
     const auto wanted = static_cast<uint32_t>(settings_.tick_subscribers);
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(settings_.startup_timeout_s);
