@@ -232,9 +232,11 @@ IMAV_AVX2 __m256i SamplePair(const uint8_t* pinhole_rgba, ptrdiff_t row_below, u
 // The noise is drawn ahead in blocks of kNoiseGroups groups of eight pixels i..i+7, each group as
 // four registers of two pixels (r, g, b and a spare lane per half) in the order the remap adds
 // them: (i, i+4), (i+2, i+6), (i+1, i+5), (i+3, i+7). Pixel k's draw is draw k + 1 of the stream.
-constexpr size_t kNoiseGroups = 32;
+constexpr size_t kNoiseGroups = 32;  // even: DrawNoiseAvx512 draws two at a time
 using NoiseDraw = void (*)(const int32_t* table, uint64_t seed, size_t first_pixel, size_t groups, __m256i* out);
 
+// Four draws at a time, of pixels (i, i+1, i+4, i+5) and (i+2, i+3, i+6, i+7), so that the 128-bit-
+// lane unpacks give the block's registers; one vpgatherdd per two pixels.
 __attribute__((target("avx2"))) void DrawNoiseAvx2(const int32_t* table, uint64_t seed, size_t first_pixel,
                                                    size_t groups, __m256i* out) {
   auto state = [&](uint64_t pixel) {
@@ -258,27 +260,43 @@ __attribute__((target("avx2"))) void DrawNoiseAvx2(const int32_t* table, uint64_
   }
 }
 
-// The same draws eight at a time with vpmullq and 16-lane gathers: draws of pixels (i, i+1, i+4,
-// i+5, i+2, i+3, i+6, i+7), so that the 128-bit-lane unpacks give (i, i+4, i+2, i+6) and
-// (i+1, i+5, i+3, i+7). Vector-extension arithmetic: GCC 12's AVX-512 shift, unpack and
-// gather intrinsics trip its own -Wmaybe-uninitialized.
+// The same draws eight at a time with vpmullq, and the samples of sixteen pixels with three
+// 16-lane gathers (r and g of pixels 0-7, of 8-15, b of all), shuffled into the block's order.
+// Vector-extension arithmetic: GCC 12's AVX-512 shift, unpack and gather intrinsics trip its own
+// -Wmaybe-uninitialized.
 __attribute__((target("avx2,avx512f,avx512dq"))) void DrawNoiseAvx512(
     const int32_t* table, uint64_t seed, size_t first_pixel, size_t groups, __m256i* out) {
   using U64x8 = uint64_t __attribute__((vector_size(64)));
+  using U32x16 = uint32_t __attribute__((vector_size(64)));
   auto state = [&](uint64_t pixel) { return seed + (first_pixel + pixel + 1) * SensorNoise::kIncrement; };
-  U64x8 s = {state(0), state(1), state(4), state(5), state(2), state(3), state(6), state(7)};
+  U64x8 s = {state(0), state(1), state(2), state(3), state(4), state(5), state(6), state(7)};
   const __m512i zero = _mm512_setzero_si512();
-  for (size_t g = 0; g < groups; ++g, out += 4) {
-    U64x8 z = (s ^ (s >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    const U64x8 slices01 = (z & 0xfff) | ((z << 20) & 0xfff00000000ull), slices2 = (z >> 24) & 0xfff;
-    // unpacklo_epi64 and unpackhi_epi64: pixel by pixel, slices 0 and 1, then 2 and a zero.
-    const auto first = reinterpret_cast<__m512i>(__builtin_shuffle(slices01, slices2, U64x8{0, 8, 2, 10, 4, 12, 6, 14}));
-    const auto second = reinterpret_cast<__m512i>(__builtin_shuffle(slices01, slices2, U64x8{1, 9, 3, 11, 5, 13, 7, 15}));
-    _mm512_storeu_si512(out, _mm512_mask_i32gather_epi32(zero, 0xffff, first, table, 4));
-    _mm512_storeu_si512(out + 2, _mm512_mask_i32gather_epi32(zero, 0xffff, second, table, 4));
-    s += 8 * SensorNoise::kIncrement;
+  // Blocks hold an even number of groups, so drawing one group more stays inside.
+  for (size_t g = 0; g < groups; g += 2, out += 8) {
+    // Slices 0 and 1 of pixel p's draw in dwords 2p and 2p + 1, slice 2 in dword 2p.
+    U32x16 rg[2], b[2];
+    for (int k = 0; k < 2; ++k) {
+      U64x8 z = (s ^ (s >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      z ^= z >> 31;
+      rg[k] = reinterpret_cast<U32x16>((z & 0xfff) | ((z << 20) & 0xfff00000000ull));
+      b[k] = reinterpret_cast<U32x16>((z >> 24) & 0xfff);
+      s += 8 * SensorNoise::kIncrement;
+    }
+    const U32x16 blue_index = __builtin_shuffle(b[0], b[1], U32x16{0, 2, 4, 6, 8, 10, 12, 14,  //
+                                                                   16, 18, 20, 22, 24, 26, 28, 30});
+    U32x16 samples[3];
+    for (int k = 0; k < 3; ++k) {
+      const __m512i index = reinterpret_cast<__m512i>(k < 2 ? rg[k] : blue_index);
+      samples[k] = reinterpret_cast<U32x16>(_mm512_mask_i32gather_epi32(zero, 0xffff, index, table, 4));
+    }
+    // Per group, pixels (i, i+4, i+2, i+6) and (i+1, i+5, i+3, i+7), each as r, g, b, b.
+    const U32x16 blocks[4] = {
+        __builtin_shuffle(samples[0], samples[2], U32x16{0, 1, 16, 16, 8, 9, 20, 20, 4, 5, 18, 18, 12, 13, 22, 22}),
+        __builtin_shuffle(samples[0], samples[2], U32x16{2, 3, 17, 17, 10, 11, 21, 21, 6, 7, 19, 19, 14, 15, 23, 23}),
+        __builtin_shuffle(samples[1], samples[2], U32x16{0, 1, 24, 24, 8, 9, 28, 28, 4, 5, 26, 26, 12, 13, 30, 30}),
+        __builtin_shuffle(samples[1], samples[2], U32x16{2, 3, 25, 25, 10, 11, 29, 29, 6, 7, 27, 27, 14, 15, 31, 31})};
+    std::memcpy(out, blocks, sizeof(blocks));
   }
 }
 
