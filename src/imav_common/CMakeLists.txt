@@ -43,6 +43,12 @@ add_library(imav_common_nodelets src/arena_markers_nodelet.cc src/camera_mount_t
 target_link_libraries(imav_common_nodelets imav_common_ros)
 imav_strict(imav_common_nodelets)
 
+# A nodelet manager that loads the stack's nodelets itself (no loader processes).
+add_executable(nodelet_stack src/nodelet_stack_main.cc)
+target_include_directories(nodelet_stack PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(nodelet_stack ${catkin_LIBRARIES})
+imav_strict(nodelet_stack)
+
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   catkin_add_gtest(imav_common_test test/arena_test.cc test/camera_model_test.cc)

@@ -1,0 +1,69 @@
+// nodelet_stack: a nodelet manager that loads its own nodelets, listed in ~nodelets, in order:
+//   <node pkg="imav_common" type="nodelet_stack" name="imav_manager">
+//     <rosparam param="nodelets">[{name: detector, type: imav_detector/Detector}, ...]</rosparam>
+// Each nodelet reads its private parameters under /<name>/, as one loaded by `nodelet load` would.
+// Why not `nodelet load`: every loader is a process of its own, and with sim time each subscribes
+// to /clock, which the simulator publishes at the IMU's rate; seven loaders cost the stack about a
+// third of its CPU. The manager still offers the usual services, so `nodelet load X imav_manager`
+// and `nodelet unload` work on it as on any manager.
+#include <nodelet/loader.h>
+#include <ros/ros.h>
+
+#include <string>
+#include <vector>
+
+namespace {
+
+struct Entry {
+  std::string name, type;
+};
+
+// The ~nodelets list, or false with `error` naming what is wrong.
+bool ReadEntries(const ros::NodeHandle& pnh, std::vector<Entry>* entries, std::string* error) {
+  XmlRpc::XmlRpcValue list;
+  if (!pnh.getParam("nodelets", list)) return *error = "~nodelets is not set", false;
+  if (list.getType() != XmlRpc::XmlRpcValue::TypeArray || list.size() == 0) {
+    return *error = "~nodelets must be a non-empty list of {name: ..., type: pkg/Class}", false;
+  }
+  for (int i = 0; i < list.size(); ++i) {
+    XmlRpc::XmlRpcValue& item = list[i];
+    const std::string where = "~nodelets[" + std::to_string(i) + "]";
+    if (item.getType() != XmlRpc::XmlRpcValue::TypeStruct || !item.hasMember("name") || !item.hasMember("type") ||
+        item["name"].getType() != XmlRpc::XmlRpcValue::TypeString ||
+        item["type"].getType() != XmlRpc::XmlRpcValue::TypeString) {
+      return *error = where + " must be {name: <string>, type: <pkg/Class>}", false;
+    }
+    Entry e{static_cast<std::string>(item["name"]), static_cast<std::string>(item["type"])};
+    if (e.name.empty() || e.type.find('/') == std::string::npos) {
+      return *error = where + ": name must be non-empty and type of the form pkg/Class, got '" + e.name + "', '" +
+                      e.type + "'",
+             false;
+    }
+    entries->push_back(e);
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "nodelet_stack");
+  ros::NodeHandle nh, pnh("~");
+  std::vector<Entry> entries;
+  std::string error;
+  if (!ReadEntries(pnh, &entries, &error)) {
+    ROS_FATAL("nodelet_stack: %s", error.c_str());
+    return 2;
+  }
+  nodelet::Loader loader;  // with the manager's services; reads ~num_worker_threads
+  for (const Entry& e : entries) {
+    const std::string name = nh.resolveName(e.name);
+    if (!loader.load(name, e.type, ros::M_string(), std::vector<std::string>())) {
+      ROS_FATAL("nodelet_stack: could not load %s (%s); see the messages above", name.c_str(), e.type.c_str());
+      return 1;
+    }
+    ROS_INFO("nodelet_stack: loaded %s (%s)", name.c_str(), e.type.c_str());
+  }
+  ros::spin();
+  return 0;
+}
