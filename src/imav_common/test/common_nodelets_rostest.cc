@@ -1,10 +1,15 @@
-// The nodelet path end to end: a manager loads imav_common's nodelets, whose outputs must describe
-// the same arena and mount the library loads.
+// The nodelet path end to end: nodelet_stack loads imav_common's nodelets, whose outputs must
+// describe the same arena and mount the library loads; nodelet_stack refuses bad lists.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <string>
 
 #include "imav_common/arena.h"
 #include "imav_common/camera_model.h"
@@ -46,6 +51,39 @@ TEST(CameraMountTfNodelet, PublishesTheMountAsStaticTf) {
   const auto stamped = buffer.lookupTransform(imav::frames::kBase, imav::frames::kFrontCameraOptical, ros::Time(0));
   const Eigen::Isometry3d base_to_optical = imav::FromTransformMsg(stamped.transform);
   EXPECT_TRUE(base_to_optical.isApprox(mount.BaseToOptical(), 1e-9));
+}
+
+// nodelet_stack's exit status with ~nodelets set to `list` (left unset if `list` is invalid).
+int StackExitStatus(const std::string& name, XmlRpc::XmlRpcValue list) {
+  if (list.valid()) ros::param::set("/" + name + "/nodelets", list);
+  const std::string command = "rosrun imav_common nodelet_stack __name:=" + name + " > /dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+XmlRpc::XmlRpcValue Entry(const std::string& name, const std::string& type) {
+  XmlRpc::XmlRpcValue e;
+  e["name"] = name;
+  if (!type.empty()) e["type"] = type;
+  return e;
+}
+
+XmlRpc::XmlRpcValue ListOf(const XmlRpc::XmlRpcValue& entry) {
+  XmlRpc::XmlRpcValue list;
+  list.setSize(1);
+  list[0] = entry;
+  return list;
+}
+
+TEST(NodeletStack, RefusesBadListsAndUnknownNodelets) {
+  XmlRpc::XmlRpcValue empty;
+  empty.setSize(0);
+  EXPECT_EQ(StackExitStatus("unset_stack", XmlRpc::XmlRpcValue()), 2);
+  EXPECT_EQ(StackExitStatus("empty_stack", empty), 2);
+  EXPECT_EQ(StackExitStatus("string_stack", XmlRpc::XmlRpcValue("imav_common/ArenaMarkers")), 2);
+  EXPECT_EQ(StackExitStatus("typeless_stack", ListOf(Entry("a", ""))), 2);
+  EXPECT_EQ(StackExitStatus("bad_type_stack", ListOf(Entry("a", "NoPackage"))), 2);
+  EXPECT_EQ(StackExitStatus("unknown_stack", ListOf(Entry("a", "imav_common/NoSuchNodelet"))), 1);
 }
 
 int main(int argc, char** argv) {
