@@ -362,6 +362,9 @@ __attribute__((target("avx2"))) void RemapAvx2(const uint8_t* pinhole_rgba, ptrd
 }  // namespace
 
 bool DistortionMap::Supported(RemapPath path) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  __builtin_cpu_init();  // in case this runs from a static constructor, before libgcc's own
+#endif
   switch (path) {
     case RemapPath::kScalar:
       return true;
