@@ -43,31 +43,41 @@
        messages were published, so with the lockstep handshake (docs/architecture.md) a seed
        repeats its flight bit for bit (launch/test/mission_repeat.test). The pipeline is a chain
        within each frame anyway, so more threads would only add nondeterminism. required: when the
-       mission ends it shuts the manager down, which ends the whole launch. -->
-  <node pkg="nodelet" type="nodelet" name="imav_manager" args="manager" output="screen" required="true">
+       mission ends it shuts the manager down, which ends the whole launch. nodelet_stack loads
+       the nodelets itself, in this order: no loader process per nodelet, each subscribing to the
+       200 Hz /clock. -->
+  <node pkg="imav_common" type="nodelet_stack" name="imav_manager" output="screen" required="true">
     <param name="num_worker_threads" value="1"/>
+    <rosparam param="nodelets">
+      - {name: camera_mount_tf, type: imav_common/CameraMountTf}
+      - {name: arena_markers, type: imav_common/ArenaMarkers}
+      - {name: detector, type: imav_detector/Detector}
+      - {name: pnp, type: imav_pnp/Pnp}
+      - {name: ekf, type: imav_ekf/Ekf}
+      - {name: mission, type: imav_mission/Mission}
+      - {name: simulator, type: imav_sim/Simulator}
+    </rosparam>
   </node>
 
-  <node pkg="nodelet" type="nodelet" name="camera_mount_tf" args="load imav_common/CameraMountTf imav_manager" output="screen">
+  <!-- The nodelets' private parameters, /<name>/..., where `nodelet load` would have put them. -->
+  <group ns="camera_mount_tf">
     <param name="camera_mount_file" value="$(find imav_common)/config/front_camera_mount.yaml"/>
-  </node>
+  </group>
 
-  <node pkg="nodelet" type="nodelet" name="arena_markers" args="load imav_common/ArenaMarkers imav_manager" output="screen">
+  <group ns="arena_markers">
     <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
-  </node>
+  </group>
 
-  <node pkg="nodelet" type="nodelet" name="detector" args="load imav_detector/Detector imav_manager" output="screen"/>
-
-  <node pkg="nodelet" type="nodelet" name="pnp" args="load imav_pnp/Pnp imav_manager" output="screen">
+  <group ns="pnp">
     <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
     <rosparam param="methods" subst_value="true">$(arg pnp_methods)</rosparam>
-  </node>
+  </group>
 
-  <node pkg="nodelet" type="nodelet" name="ekf" args="load imav_ekf/Ekf imav_manager" output="screen">
+  <group ns="ekf">
     <param name="pnp_method" value="$(arg pnp_method)"/>
-  </node>
+  </group>
 
-  <node pkg="nodelet" type="nodelet" name="mission" args="load imav_mission/Mission imav_manager" output="screen">
+  <group ns="mission">
     <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
     <param name="mission_file" value="$(arg mission_file)"/>
     <param name="result_file" value="$(arg result)"/>
@@ -79,11 +89,11 @@
     <param name="max_tilt_deg" value="12.0"/>
     <param name="max_vz" value="0.7"/>
     <param name="max_yaw_rate_deg" value="100.0"/>
-  </node>
+  </group>
 
   <!-- The simulator starts stepping once the mission subscribes to sim/tick, which the mission
        does when the pipeline's nodelets are ready, whatever order the manager loads them in. -->
-  <node pkg="nodelet" type="nodelet" name="simulator" args="load imav_sim/Simulator imav_manager" output="screen">
+  <group ns="simulator">
     <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
     <param name="camera_info_file" value="$(find imav_common)/config/ardrone_front.yaml"/>
     <param name="camera_mount_file" value="$(find imav_common)/config/front_camera_mount.yaml"/>
@@ -98,7 +108,7 @@
     <param name="camera_cut_time" value="$(arg camera_cut_time)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
-  </node>
+  </group>
 
   <!-- rosbag record takes the topics as regular expressions (-e), matched whole. With sim time it
        subscribes only once /clock is past zero, i.e. once the simulator runs, so the simulator

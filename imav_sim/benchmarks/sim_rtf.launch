@@ -12,20 +12,22 @@
   <arg name="one_core" default="true"/>
   <param name="/use_sim_time" value="true"/>
   <env if="$(arg one_core)" name="LP_NUM_THREADS" value="0"/>
-  <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="true"
+  <node pkg="imav_common" type="nodelet_stack" name="manager" output="screen" required="true"
         launch-prefix="$(eval 'taskset -c 0' if one_core else '')">
     <param name="num_worker_threads" value="1"/>
+    <rosparam if="$(arg in_process)" param="nodelets">
+      [{name: simulator, type: imav_sim/Simulator}, {name: probe, type: imav_sim/TopicProbe}]</rosparam>
+    <rosparam unless="$(arg in_process)" param="nodelets">[{name: simulator, type: imav_sim/Simulator}]</rosparam>
   </node>
-  <node pkg="nodelet" type="nodelet" name="simulator" args="load imav_sim/Simulator manager" output="log">
+  <group ns="simulator">
     <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
     <param name="camera_info_file" value="$(find imav_common)/config/ardrone_front.yaml"/>
     <param name="camera_mount_file" value="$(find imav_common)/config/front_camera_mount.yaml"/>
     <param name="lockstep" value="false"/>
     <param name="real_time_factor" value="0.0"/>
     <param name="render" value="$(arg render)"/>
-  </node>
-  <node pkg="nodelet" type="nodelet" name="probe" output="screen" required="true"
-        args="$(eval 'load imav_sim/TopicProbe manager' if in_process else 'standalone imav_sim/TopicProbe')">
-    <param name="sim_seconds" value="$(arg sim_seconds)"/>
-  </node>
+  </group>
+  <param name="probe/sim_seconds" value="$(arg sim_seconds)"/>
+  <node unless="$(arg in_process)" pkg="nodelet" type="nodelet" name="probe" args="standalone imav_sim/TopicProbe"
+        output="screen" required="true"/>
 </launch>
