@@ -53,9 +53,9 @@ class DistortionMap {
   int height() const { return height_; }
 
   // Bilinear samples of `pinhole_rgba` (pinhole().width x height() RGBA8, rows bottom-up as
-  // glReadPixels returns them) at every output pixel's source point, plus `noise` (may be null)
-  // from the stream `noise_seed` starts,
-  // rounded and clamped, into `rgb` (width() x height() x 3, rows top-down). Integer arithmetic
+  // glReadPixels returns them) at every output pixel's source point, plus `noise` (may be null;
+  // output pixel k, row-major, takes draw k + 1 of noise->Start(noise_seed)), rounded and
+  // clamped, into `rgb` (width() x height() x 3, rows top-down). Integer arithmetic
   // throughout (6 fractional bits after the vertical blend, 12, the noise's, after the horizontal
   // one), so every build gives the same bytes.
   void Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise, uint64_t noise_seed, uint8_t* rgb) const {
