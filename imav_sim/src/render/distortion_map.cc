@@ -232,6 +232,9 @@ IMAV_AVX2 __m256i SamplePair(const uint8_t* pinhole_rgba, ptrdiff_t row_below, u
 // The noise is drawn ahead in blocks of kNoiseGroups groups of eight pixels i..i+7, each group as
 // four registers of two pixels (r, g, b and a spare lane per half) in the order the remap adds
 // them: (i, i+4), (i+2, i+6), (i+1, i+5), (i+3, i+7). Pixel k's draw is draw k + 1 of the stream.
+// How many pixels ahead the remap prefetches its taps and their texel rows: the hardware
+// prefetchers alone leave it waiting on them (about 15 % of its time on the development machine).
+constexpr size_t kPrefetch = 256;
 constexpr size_t kNoiseGroups = 32;  // even: DrawNoiseAvx512 draws two at a time
 using NoiseDraw = void (*)(const int32_t* table, uint64_t seed, size_t first_pixel, size_t groups, __m256i* out);
 
@@ -326,6 +329,11 @@ __attribute__((target("avx2"))) void RemapAvx2(const uint8_t* pinhole_rgba, ptrd
     const size_t group = (i / 8) % kNoiseGroups;
     if (kNoise && group == 0) draw(noise->table(), seed, i, std::min(kNoiseGroups, (count - i) / 8), noise_block);
     const DistortionMapTap* t = taps + i;
+    if (i + kPrefetch < count) {
+      _mm_prefetch(reinterpret_cast<const char*>(t + kPrefetch), _MM_HINT_T0);
+      _mm_prefetch(reinterpret_cast<const char*>(pinhole_rgba + t[kPrefetch].offset), _MM_HINT_T0);
+      _mm_prefetch(reinterpret_cast<const char*>(pinhole_rgba + t[kPrefetch].offset + row_below), _MM_HINT_T0);
+    }
     const __m256i taps04 = _mm256_inserti128_si256(
         _mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t))),
         _mm_loadu_si128(reinterpret_cast<const __m128i*>(t + 4)), 1);
