@@ -294,12 +294,18 @@ __attribute__((target("avx2,avx512f,avx512dq"))) void DrawNoiseAvx512(
       samples[k] = reinterpret_cast<U32x16>(_mm512_mask_i32gather_epi32(zero, 0xffff, index, table, 4));
     }
     // Per group, pixels (i, i+4, i+2, i+6) and (i+1, i+5, i+3, i+7), each as r, g, b, b.
-    const U32x16 blocks[4] = {
-        __builtin_shuffle(samples[0], samples[2], U32x16{0, 1, 16, 16, 8, 9, 20, 20, 4, 5, 18, 18, 12, 13, 22, 22}),
-        __builtin_shuffle(samples[0], samples[2], U32x16{2, 3, 17, 17, 10, 11, 21, 21, 6, 7, 19, 19, 14, 15, 23, 23}),
-        __builtin_shuffle(samples[1], samples[2], U32x16{0, 1, 24, 24, 8, 9, 28, 28, 4, 5, 26, 26, 12, 13, 30, 30}),
-        __builtin_shuffle(samples[1], samples[2], U32x16{2, 3, 25, 25, 10, 11, 29, 29, 6, 7, 27, 27, 14, 15, 31, 31})};
-    std::memcpy(out, blocks, sizeof(blocks));
+    const U32x16 first0 = __builtin_shuffle(samples[0], samples[2],  //
+                                            U32x16{0, 1, 16, 16, 8, 9, 20, 20, 4, 5, 18, 18, 12, 13, 22, 22});
+    const U32x16 second0 = __builtin_shuffle(samples[0], samples[2],  //
+                                             U32x16{2, 3, 17, 17, 10, 11, 21, 21, 6, 7, 19, 19, 14, 15, 23, 23});
+    const U32x16 first1 = __builtin_shuffle(samples[1], samples[2],  //
+                                            U32x16{0, 1, 24, 24, 8, 9, 28, 28, 4, 5, 26, 26, 12, 13, 30, 30});
+    const U32x16 second1 = __builtin_shuffle(samples[1], samples[2],  //
+                                             U32x16{2, 3, 25, 25, 10, 11, 29, 29, 6, 7, 27, 27, 14, 15, 31, 31});
+    _mm512_storeu_si512(out, reinterpret_cast<__m512i>(first0));
+    _mm512_storeu_si512(out + 2, reinterpret_cast<__m512i>(second0));
+    _mm512_storeu_si512(out + 4, reinterpret_cast<__m512i>(first1));
+    _mm512_storeu_si512(out + 6, reinterpret_cast<__m512i>(second1));
   }
 }
 
