@@ -417,6 +417,7 @@ RemapPath DistortionMap::BestPath() {
 
 void DistortionMap::Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise, uint64_t noise_seed, uint8_t* rgb,
                           RemapPath path) const {
+  if (!Supported(path)) path = RemapPath::kScalar;  // the same bytes, never an illegal instruction
   const ptrdiff_t row_below = -static_cast<ptrdiff_t>(pinhole_.width) * 4;  // GL rows are bottom-up
   const Tap* taps = taps_.data();
   const size_t count = taps_.size();

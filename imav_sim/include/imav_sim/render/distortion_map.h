@@ -61,7 +61,8 @@ class DistortionMap {
   void Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise, uint64_t noise_seed, uint8_t* rgb) const {
     Apply(pinhole_rgba, noise, noise_seed, rgb, BestPath());
   }
-  // The same with a chosen implementation, which must be Supported (for tests and benchmarks).
+  // The same with a chosen implementation (for tests and benchmarks); one this CPU does not run
+  // falls back to kScalar.
   void Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise, uint64_t noise_seed, uint8_t* rgb,
              RemapPath path) const;
 
