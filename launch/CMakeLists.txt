@@ -9,14 +9,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # Every launch file is checked (packages, nodes, arguments), so none rots unnoticed.
   roslaunch_add_file_check(mission.launch)
-  # rviz is a desktop tool the headless stack does not need (Debian package "rviz"); where it is
-  # not installed, rviz.launch cannot name a node that exists.
-  find_program(IMAV_RVIZ rviz)
-  if(IMAV_RVIZ)
-    roslaunch_add_file_check(rviz.launch)
-  else()
-    message(WARNING "rviz is not installed (apt-get install rviz): rviz.launch is not checked")
-  endif()
+  roslaunch_add_file_check(rviz.launch)  # scripts/setup.sh installs rviz
   # End to end: the whole stack flies the mission; each test judges the result JSON.
   add_rostest(test/mission_default.test)
   add_rostest(test/mission_camera_cut.test)
