@@ -199,7 +199,7 @@ class DetectorNodelet : public nodelet::Nodelet {
   }
 
   DetectorOptions options_;
-  std::mutex setup_mutex_;
+  std::mutex setup_mutex_;  // held by onInit's set-up and by every callback, which may start before it ends
   ros::Publisher landmarks_pub_, debug_pub_;
   ros::Subscriber info_sub_, image_sub_;
   std::atomic<bool> debug_wanted_{false};

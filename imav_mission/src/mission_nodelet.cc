@@ -383,7 +383,9 @@ class MissionNodelet : public nodelet::Nodelet {
   // Lockstep.
   imav_msgs::SimTickConstPtr pending_;
   double newest_frame_ = kNever;           // the newest frame the pipeline has processed
-  double last_tick_ = kNever, period_start_ = kNever;  // the pending tick's period: (period_start_, last_tick_]
+  // The pending tick's period, (period_start_, last_tick_]; the first starts at the simulator's t = 0,
+  // so a status with no frame yet (last_frame_stamp 0) never answers a tick.
+  double last_tick_ = 0.0, period_start_ = 0.0;
   bool wait_for_frames_ = true;           // false when the pipeline was incomplete at the start
   bool started_ = false, finished_ = false;
   uint64_t command_digest_ = 0xcbf29ce484222325ULL, answers_ = 0;

@@ -54,6 +54,10 @@ class TopicProbeNodelet : public nodelet::Nodelet {
 
   template <typename M>
   ros::Subscriber Count(ros::NodeHandle& nh, const std::string& topic, int queue) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);  // earlier topics' callbacks may already run
+      counts_[topic] = 0;                         // listed even if nothing comes
+    }
     return nh.subscribe<M>(topic, queue, [this, topic](const boost::shared_ptr<const M>&) {
       std::lock_guard<std::mutex> lock(mutex_);
       ++counts_[topic];

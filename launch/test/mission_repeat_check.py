@@ -24,7 +24,9 @@ import rospy
 import rostest
 
 WALL_CLOCK_KEYS = ("wall_time_s", "real_time_factor")
-LOCKSTEP_BROKEN = "lockstep: no sim/ack"  # the simulator's warning when it gave up waiting
+# Warnings that a run was not in lockstep: the simulator gave up waiting for an answer or started
+# without its listeners, or the mission answered every tick at once.
+LOCKSTEP_BROKEN = ("lockstep: no sim/ack", "starting anyway", "NOT lockstep")
 DIGEST = re.compile(r"command digest ([0-9a-f]{16}) over (\d+) answers")
 
 
@@ -89,7 +91,8 @@ class MissionRepeat(unittest.TestCase):
             tail = "\n".join(run.log_text().splitlines()[-30:])
             self.assertTrue(ended, "%s run did not end within %.0f wall s; log %s:\n%s" % (run.name, timeout_s, run.log, tail))
             self.assertTrue(os.path.exists(run.result), "%s run wrote no result; log %s:\n%s" % (run.name, run.log, tail))
-            self.assertNotIn(LOCKSTEP_BROKEN, run.log_text(), "%s run broke lockstep (see %s)" % (run.name, run.log))
+            for warning in LOCKSTEP_BROKEN:
+                self.assertNotIn(warning, run.log_text(), "%s run broke lockstep (see %s)" % (run.name, run.log))
             with open(run.result) as f:
                 results.append(json.load(f))
             digests.append(DIGEST.findall(run.log_text()))

@@ -213,8 +213,9 @@ IMAV_AVX2 __m256i Splitmix64(__m256i z) {
   return _mm256_xor_si256(z, _mm256_srli_epi64(z, 31));
 }
 
-// One pixel per 128-bit half: the upper and lower 16 texel bytes at p and q interleaved for
-// pmaddubsw (vertical), regrouped per channel for pmaddwd (horizontal): r, g, b, alpha sums.
+// One pixel per 128-bit half: the two texels (8 bytes, of the 16 loaded) of the upper and the lower
+// row at p and q interleaved for pmaddubsw (vertical), regrouped per channel for pmaddwd
+// (horizontal): r, g, b, alpha sums.
 IMAV_AVX2 __m256i SamplePair(const uint8_t* pinhole_rgba, ptrdiff_t row_below, uint32_t p, uint32_t q,
                              __m256i vertical, __m256i horizontal) {
   const __m256i by_channel = _mm256_setr_epi8(0, 1, 8, 9, 2, 3, 10, 11, 4, 5, 12, 13, 6, 7, 14, 15,  //

@@ -5,8 +5,10 @@
 // Why not `nodelet load`: every loader is a process of its own, and with sim time each subscribes
 // to /clock, which the simulator publishes at the IMU's rate; seven loaders cost the stack about a
 // third of its CPU. The manager still offers the usual services, so `nodelet load X imav_manager`
-// and `nodelet unload` work on it as on any manager.
+// and `nodelet unload` work on it as on any manager. Exits with 3 on a bad list, 4 when a nodelet
+// does not load.
 #include <nodelet/loader.h>
+#include <ros/names.h>
 #include <ros/ros.h>
 
 #include <string>
@@ -34,10 +36,14 @@ bool ReadEntries(const ros::NodeHandle& pnh, std::vector<Entry>* entries, std::s
       return *error = where + " must be {name: <string>, type: <pkg/Class>}", false;
     }
     Entry e{static_cast<std::string>(item["name"]), static_cast<std::string>(item["type"])};
-    if (e.name.empty() || e.type.find('/') == std::string::npos) {
-      return *error = where + ": name must be non-empty and type of the form pkg/Class, got '" + e.name + "', '" +
-                      e.type + "'",
-             false;
+    std::string why;
+    if (!ros::names::validate(e.name, why) || e.name.empty()) {
+      return *error = where + ": '" + e.name + "' is not a valid ROS name" + (why.empty() ? "" : ": " + why), false;
+    }
+    const size_t slash = e.type.find('/');
+    if (slash == std::string::npos || slash == 0 || slash + 1 == e.type.size() ||
+        e.type.find('/', slash + 1) != std::string::npos) {
+      return *error = where + ": type must be of the form pkg/Class, got '" + e.type + "'", false;
     }
     entries->push_back(e);
   }
@@ -46,6 +52,10 @@ bool ReadEntries(const ros::NodeHandle& pnh, std::vector<Entry>* entries, std::s
 
 }  // namespace
 
+// Exit statuses, apart from rosrun's own.
+constexpr int kBadList = 3;
+constexpr int kLoadFailed = 4;
+
 int main(int argc, char** argv) {
   ros::init(argc, argv, "nodelet_stack");
   ros::NodeHandle nh, pnh("~");
@@ -53,14 +63,14 @@ int main(int argc, char** argv) {
   std::string error;
   if (!ReadEntries(pnh, &entries, &error)) {
     ROS_FATAL("nodelet_stack: %s", error.c_str());
-    return 2;
+    return kBadList;
   }
   nodelet::Loader loader;  // with the manager's services; reads ~num_worker_threads
   for (const Entry& e : entries) {
     const std::string name = nh.resolveName(e.name);
     if (!loader.load(name, e.type, ros::M_string(), std::vector<std::string>())) {
       ROS_FATAL("nodelet_stack: could not load %s (%s); see the messages above", name.c_str(), e.type.c_str());
-      return 1;
+      return kLoadFailed;
     }
     ROS_INFO("nodelet_stack: loaded %s (%s)", name.c_str(), e.type.c_str());
   }

@@ -78,12 +78,16 @@ XmlRpc::XmlRpcValue ListOf(const XmlRpc::XmlRpcValue& entry) {
 TEST(NodeletStack, RefusesBadListsAndUnknownNodelets) {
   XmlRpc::XmlRpcValue empty;
   empty.setSize(0);
-  EXPECT_EQ(StackExitStatus("unset_stack", XmlRpc::XmlRpcValue()), 2);
-  EXPECT_EQ(StackExitStatus("empty_stack", empty), 2);
-  EXPECT_EQ(StackExitStatus("string_stack", XmlRpc::XmlRpcValue("imav_common/ArenaMarkers")), 2);
-  EXPECT_EQ(StackExitStatus("typeless_stack", ListOf(Entry("a", ""))), 2);
-  EXPECT_EQ(StackExitStatus("bad_type_stack", ListOf(Entry("a", "NoPackage"))), 2);
-  EXPECT_EQ(StackExitStatus("unknown_stack", ListOf(Entry("a", "imav_common/NoSuchNodelet"))), 1);
+  // nodelet_stack's own statuses: 3 for a bad list, 4 for a nodelet that does not load.
+  constexpr int kBadList = 3, kLoadFailed = 4;
+  EXPECT_EQ(StackExitStatus("unset_stack", XmlRpc::XmlRpcValue()), kBadList);
+  EXPECT_EQ(StackExitStatus("empty_stack", empty), kBadList);
+  EXPECT_EQ(StackExitStatus("string_stack", XmlRpc::XmlRpcValue("imav_common/ArenaMarkers")), kBadList);
+  EXPECT_EQ(StackExitStatus("typeless_stack", ListOf(Entry("a", ""))), kBadList);
+  EXPECT_EQ(StackExitStatus("bad_type_stack", ListOf(Entry("a", "NoPackage"))), kBadList);
+  EXPECT_EQ(StackExitStatus("half_type_stack", ListOf(Entry("a", "imav_common/"))), kBadList);
+  EXPECT_EQ(StackExitStatus("bad_name_stack", ListOf(Entry("1 a", "imav_common/ArenaMarkers"))), kBadList);
+  EXPECT_EQ(StackExitStatus("unknown_stack", ListOf(Entry("a", "imav_common/NoSuchNodelet"))), kLoadFailed);
 }
 
 int main(int argc, char** argv) {
