@@ -38,18 +38,21 @@ class TopicProbeNodelet : public nodelet::Nodelet {
       ros::requestShutdown();
       return;
     }
-    namespace t = topics;
-    subs_ = {Count<sensor_msgs::Imu>(nh, t::kImu, 1000),
-             Count<imav_msgs::Navdata>(nh, t::kNavdata, 1000),
-             Count<sensor_msgs::Range>(nh, t::kSonar, 1000),
-             Count<sensor_msgs::Image>(nh, t::kFrontImage, 100),
-             Count<sensor_msgs::CameraInfo>(nh, t::kFrontCameraInfo, 100),
-             Count<nav_msgs::Odometry>(nh, t::kGroundTruth, 1000),
-             Count<imav_msgs::LandmarkDetections>(nh, t::kGroundTruthCorners, 100),
-             Count<imav_msgs::Collision>(nh, t::kCollision, 100),
-             Count<imav_msgs::SimTick>(nh, t::kSimTick, 100),
-             Count<tf2_msgs::TFMessage>(nh, "/tf", 1000)};
+    // The clock first: messages are counted from the first /clock on, as its time is.
     subs_.push_back(nh.subscribe("/clock", 1000, &TopicProbeNodelet::OnClock, this));
+    namespace t = topics;
+    const std::vector<ros::Subscriber> counted = {
+        Count<sensor_msgs::Imu>(nh, t::kImu, 1000),
+        Count<imav_msgs::Navdata>(nh, t::kNavdata, 1000),
+        Count<sensor_msgs::Range>(nh, t::kSonar, 1000),
+        Count<sensor_msgs::Image>(nh, t::kFrontImage, 100),
+        Count<sensor_msgs::CameraInfo>(nh, t::kFrontCameraInfo, 100),
+        Count<nav_msgs::Odometry>(nh, t::kGroundTruth, 1000),
+        Count<imav_msgs::LandmarkDetections>(nh, t::kGroundTruthCorners, 100),
+        Count<imav_msgs::Collision>(nh, t::kCollision, 100),
+        Count<imav_msgs::SimTick>(nh, t::kSimTick, 100),
+        Count<tf2_msgs::TFMessage>(nh, "/tf", 1000)};
+    subs_.insert(subs_.end(), counted.begin(), counted.end());
   }
 
   template <typename M>
@@ -60,7 +63,7 @@ class TopicProbeNodelet : public nodelet::Nodelet {
     }
     return nh.subscribe<M>(topic, queue, [this, topic](const boost::shared_ptr<const M>&) {
       std::lock_guard<std::mutex> lock(mutex_);
-      ++counts_[topic];
+      if (started_ && !done_) ++counts_[topic];
     });
   }
 
