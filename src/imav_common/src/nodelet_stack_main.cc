@@ -3,10 +3,10 @@
 //     <rosparam param="nodelets">[{name: detector, type: imav_detector/Detector}, ...]</rosparam>
 // Each nodelet reads its private parameters under /<name>/, as one loaded by `nodelet load` would.
 // Why not `nodelet load`: every loader is a process of its own, and with sim time each subscribes
-// to /clock, which the simulator publishes at the IMU's rate; seven loaders cost the stack about a
-// third of its CPU. The manager still offers the usual services, so `nodelet load X imav_manager`
-// and `nodelet unload` work on it as on any manager. Exits with 3 on a bad list, 4 when a nodelet
-// does not load.
+// to /clock, which the simulator publishes at the IMU's rate (in a `perf record` of one mission the
+// seven loaders took 18 % of all CPU samples, the manager 61 %). The manager still offers the
+// usual services, so `nodelet load X imav_manager` and `nodelet unload` work on it as on any
+// manager. Exits with 3 on a bad list, 4 when a nodelet does not load.
 #include <nodelet/loader.h>
 #include <ros/names.h>
 #include <ros/ros.h>
