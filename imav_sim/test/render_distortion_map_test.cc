@@ -178,8 +178,7 @@ TEST_F(DistortionMapTest, NoiseIsIndependentBetweenChannelsAndPixels) {
       chi2 += (observed - expected) * (observed - expected) / expected;
     }
     // Chi-square with 2 kBins degrees of freedom: mean 2 kBins, variance 4 kBins; 6 of its sigmas.
-    // (Expected values for other shapes of the same variance: uniform 63000, logistic 6600, the sum of
-    // two 64-level quantile tables 200, of three 98.)
+    // (A uniform or a sum-of-quantiles generator of the same variance lands in the thousands.)
     const double dof = 2 * kBins;
     EXPECT_LT(chi2, dof + 6 * std::sqrt(2 * dof)) << c;
   }
