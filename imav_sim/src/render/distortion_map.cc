@@ -153,31 +153,18 @@ void RemapScalar(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const Distort
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
-// SensorNoise::Draw with the AES instructions (aesenc is one ARS round), four blocks at a time
-// so that their rounds overlap.
+// SensorNoise::Draw with the AES instructions (aesenc is one ARS round).
 __attribute__((target("aes"))) void DrawAesNi(const SensorNoise& noise, const SensorNoise::Key& key, uint64_t first,
                                               size_t count, int32_t* out) {
   __m128i round[6];
   for (int r = 0; r < 6; ++r) round[r] = _mm_load_si128(reinterpret_cast<const __m128i*>(key.round[r]));
-  alignas(16) uint16_t words[4][8];
-  const int16_t* levels = noise.levels();
-  const int32_t scale = 1 << noise.shift();
+  alignas(16) uint16_t words[8];
   for (size_t i = 0; i < count;) {
-    const uint64_t s = first + i, block = s / 8;
-    __m128i x[4];
-    for (int b = 0; b < 4; ++b) {
-      x[b] = _mm_xor_si128(_mm_set_epi64x(0, static_cast<int64_t>(block + b)), round[0]);
-    }
-    for (int r = 1; r < 5; ++r) {
-      for (int b = 0; b < 4; ++b) x[b] = _mm_aesenc_si128(x[b], round[r]);
-    }
-    for (int b = 0; b < 4; ++b) {
-      _mm_store_si128(reinterpret_cast<__m128i*>(words[b]), _mm_aesenclast_si128(x[b], round[5]));
-    }
-    const size_t skip = s % 8, n = std::min<size_t>(32 - skip, count - i);
-    const uint16_t* w = &words[0][skip];
-    for (size_t k = 0; k < n; ++k) out[i + k] = levels[w[k]] * scale;
-    i += n;
+    const uint64_t s = first + i;
+    __m128i x = _mm_xor_si128(_mm_set_epi64x(0, static_cast<int64_t>(s / 8)), round[0]);
+    for (int r = 1; r < 5; ++r) x = _mm_aesenc_si128(x, round[r]);
+    _mm_store_si128(reinterpret_cast<__m128i*>(words), _mm_aesenclast_si128(x, round[5]));
+    for (unsigned w = static_cast<unsigned>(s % 8); w < 8 && i < count; ++w, ++i) out[i] = noise.Sample(words[w]);
   }
 }
 #endif
@@ -293,22 +280,16 @@ IMAV_AVX2 EightPixels SampleEight(const uint8_t* pinhole_rgba, ptrdiff_t row_bel
   return e;
 }
 
-// Rounds (unless the noise added kHalf already), clamps and stores eight pixels (32 bytes for 24:
-// three more pixels must follow in rgb).
-template <bool kRound = true>
+// Rounds, clamps and stores eight pixels (32 bytes for 24: three more pixels must follow in rgb).
 IMAV_AVX2 void StoreEight(EightPixels e, uint8_t* rgb) {
-  const __m256i half = _mm256_set1_epi32(kRound ? kHalf : 0);
+  const __m256i half = _mm256_set1_epi32(kHalf);
   const __m256i drop_alpha = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1,  //
                                               0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
   const __m256i join_halves = _mm256_setr_epi32(0, 1, 2, 4, 5, 6, 3, 7);
-  if (kRound) {
-    e.a = _mm256_add_epi32(e.a, half), e.b = _mm256_add_epi32(e.b, half);
-    e.c = _mm256_add_epi32(e.c, half), e.d = _mm256_add_epi32(e.d, half);
-  }
-  const __m256i a = _mm256_srai_epi32(e.a, SensorNoise::kFracBits);
-  const __m256i b = _mm256_srai_epi32(e.b, SensorNoise::kFracBits);
-  const __m256i c = _mm256_srai_epi32(e.c, SensorNoise::kFracBits);
-  const __m256i d = _mm256_srai_epi32(e.d, SensorNoise::kFracBits);
+  const __m256i a = _mm256_srai_epi32(_mm256_add_epi32(e.a, half), SensorNoise::kFracBits);
+  const __m256i b = _mm256_srai_epi32(_mm256_add_epi32(e.b, half), SensorNoise::kFracBits);
+  const __m256i c = _mm256_srai_epi32(_mm256_add_epi32(e.c, half), SensorNoise::kFracBits);
+  const __m256i d = _mm256_srai_epi32(_mm256_add_epi32(e.d, half), SensorNoise::kFracBits);
   const __m256i bytes = _mm256_packus_epi16(_mm256_packs_epi32(a, b), _mm256_packs_epi32(c, d));
   const __m256i packed = _mm256_permutevar8x32_epi32(_mm256_shuffle_epi8(bytes, drop_alpha), join_halves);
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(rgb), packed);
@@ -341,7 +322,7 @@ __attribute__((target("avx2"))) void RemapAvx2(const uint8_t* pinhole_rgba, ptrd
       e.c = _mm256_add_epi32(e.c, SamplesOf(n, o + 2, o + 6));
       e.d = _mm256_add_epi32(e.d, SamplesOf(n, o + 3, o + 7));
     }
-    StoreEight<>(e, rgb + 3 * i);
+    StoreEight(e, rgb + 3 * i);
   }
   RemapScalar<kNoise>(pinhole_rgba, row_below, taps, i, count, noise, key, DrawAesNi, rgb);
 }
@@ -396,9 +377,9 @@ IMAV_AVX512 __m512i Ars5(__m512i counter, const __m512i round[6]) {
   return _mm512_aesenclast_epi128(x, round[5]);
 }
 
-// The noise of pixels [first, first + 32 * chunks) (first a multiple of 32) plus kHalf, in units of
-// 2^shift, 32 pixels at a time: three registers of ARS blocks, their words to signed samples,
-// spread to the remap registers' layout by vpermw/vpermt2w (see Spread), one per eight pixels.
+// The noise of pixels [first, first + 32 * chunks) (first a multiple of 32), 32 pixels at a time:
+// three registers of ARS blocks, their words to signed samples, spread to the remap registers'
+// layout by vpermw/vpermt2w (see Spread), one register per eight pixels.
 IMAV_AVX512 void DrawWordsAvx512(const SensorNoise& noise, const SensorNoise::Key& key, size_t first, size_t chunks,
                                  __m512i* out) {
   __m512i body[3], tail[3], round[6], spread[4];
@@ -413,12 +394,10 @@ IMAV_AVX512 void DrawWordsAvx512(const SensorNoise& noise, const SensorNoise::Ke
   const __m512i four_blocks = _mm512_set_epi64(0, 4, 0, 4, 0, 4, 0, 4);
   const int64_t block = static_cast<int64_t>(first / 32 * 12);
   __m512i counter = _mm512_set_epi64(0, block + 3, 0, block + 2, 0, block + 1, 0, block);
-  // The remap's rounding constant rides on the samples: kHalf / 2^shift more (exact: shift <= 6).
-  const __m512i half = _mm512_set1_epi16(static_cast<int16_t>(kHalf >> noise.shift()));
   for (size_t c = 0; c < chunks; ++c, out += 4) {
     __m512i words[3];
     for (int k = 0; k < 3; ++k) {
-      words[k] = _mm512_add_epi16(SignedWords(Ars5(counter, round), body, tail), half);
+      words[k] = SignedWords(Ars5(counter, round), body, tail);
       counter = _mm512_add_epi64(counter, four_blocks);
     }
     _mm512_storeu_si512(out, _mm512_permutexvar_epi16(spread[0], words[0]));
@@ -428,9 +407,9 @@ IMAV_AVX512 void DrawWordsAvx512(const SensorNoise& noise, const SensorNoise::Ke
   }
 }
 
-// The AVX2 remap with the noise (plus the rounding constant) drawn ahead for kChunk pixels by
-// DrawWordsAvx512 and added times 2^shift by vpdpwssd: the even words of an eight-pixel register's
-// low half to a, of its high half to c, the odd ones to b and d.
+// The AVX2 remap with the noise drawn ahead for kChunk pixels by DrawWordsAvx512 and added times
+// 2^shift by vpdpwssd: the even words of an eight-pixel register's low half to a, of its high half
+// to c, the odd ones to b and d.
 IMAV_AVX512 void RemapAvx512(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps,
                              size_t count, const SensorNoise& noise, const SensorNoise::Key& key, uint8_t* rgb) {
   constexpr size_t kChunk = 256;  // a multiple of 32
@@ -447,7 +426,7 @@ IMAV_AVX512 void RemapAvx512(const uint8_t* pinhole_rgba, ptrdiff_t row_below, c
     e.b = _mm256_dpwssd_epi32(e.b, _mm256_loadu_si256(w), odd);
     e.c = _mm256_dpwssd_epi32(e.c, _mm256_loadu_si256(w + 1), even);
     e.d = _mm256_dpwssd_epi32(e.d, _mm256_loadu_si256(w + 1), odd);
-    StoreEight<false>(e, rgb + 3 * i);
+    StoreEight(e, rgb + 3 * i);
   }
   RemapScalar<true>(pinhole_rgba, row_below, taps, i, count, &noise, key, DrawAesNi, rgb);
 }

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <stdexcept>
 
 namespace imav::sim {
 namespace {
@@ -165,10 +164,7 @@ void SensorNoise::Block(const Key& key, uint64_t block, uint8_t out[16]) {
 }
 
 SensorNoise::SensorNoise(double sigma) : sigma_(sigma), signed_(65536, 0) {
-  if (!(sigma >= 0 && sigma <= kMaxSigma)) {
-    throw std::invalid_argument("sensor noise sigma must be in [0, 64] grey levels");
-  }
-  if (sigma == 0) return;  // no noise: every table zero
+  if (!(sigma > 0)) return;  // no noise: every table zero
   // The largest scale 2^k <= 2^12 per grey level whose magnitudes (up to 4.1 sigma) fit 15 bits.
   int k = 12;
   while (k > 0 && sigma * std::ldexp(1.0, k) > 7800.0) --k;
@@ -218,13 +214,12 @@ int16_t SensorNoise::Signed(uint16_t word) const {
 
 void SensorNoise::Draw(const Key& key, uint64_t first, size_t count, int32_t* out) const {
   uint8_t block[16];
-  const int32_t scale = 1 << shift_;
-  for (size_t i = 0; i < count;) {
+  uint64_t loaded = ~uint64_t{0};
+  for (size_t i = 0; i < count; ++i) {
     const uint64_t s = first + i;
-    Block(key, s / 8, block);
-    for (unsigned w = static_cast<unsigned>(s % 8); w < 8 && i < count; ++w, ++i) {
-      out[i] = signed_[block[2 * w] | (block[2 * w + 1] << 8)] * scale;
-    }
+    if (s / 8 != loaded) Block(key, loaded = s / 8, block);
+    const unsigned w = static_cast<unsigned>(s % 8);
+    out[i] = Sample(static_cast<uint16_t>(block[2 * w] | (block[2 * w + 1] << 8)));
   }
 }
 

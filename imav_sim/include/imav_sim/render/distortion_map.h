@@ -35,10 +35,10 @@ struct DistortionMapTap {
   uint8_t horizontal[2];  // weights of the left and the right texel column, summing to 64
 };
 
-// The remap's implementations, each giving the same bytes as kScalar (the reference, noise in
-// software) for the same input and seed: kSsse3 two pixels at a time (the build's baseline), kAvx2
-// eight (both with the noise drawn by AES-NI), kAvx512 the same with the noise drawn 32 samples an
-// instruction (VAES, AVX-512 BW/VL, VNNI). DistortionMap::Apply runs the fastest one this CPU has.
+// The remap's implementations, each giving the same bytes as kScalar (the reference) for the same
+// input and seed: kSsse3 two pixels at a time (the build's baseline), kAvx2 eight with gathered
+// noise, kAvx512 the same with the noise drawn eight at a time by vpmullq and 16-lane gathers.
+// DistortionMap::Apply runs the fastest one this CPU has.
 enum class RemapPath { kScalar, kSsse3, kAvx2, kAvx512 };
 
 class DistortionMap {
@@ -54,7 +54,7 @@ class DistortionMap {
 
   // Bilinear samples of `pinhole_rgba` (pinhole().width x height() RGBA8, rows bottom-up as
   // glReadPixels returns them) at every output pixel's source point, plus `noise` (may be null;
-  // channel c of output pixel k, row-major, takes sample 3 k + c of noise_seed's frame), rounded and
+  // output pixel k, row-major, takes draw k + 1 of noise->Start(noise_seed)), rounded and
   // clamped, into `rgb` (width() x height() x 3, rows top-down). Integer arithmetic
   // throughout (6 fractional bits after the vertical blend, 12, the noise's, after the horizontal
   // one), so every build gives the same bytes.

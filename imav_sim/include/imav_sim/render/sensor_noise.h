@@ -43,8 +43,7 @@ class SensorNoise {
   // Block `block` of ARS-5 under `key`, in software (the reference every AES-instruction path matches).
   static void Block(const Key& key, uint64_t block, uint8_t out[16]);
 
-  // sigma in [0, kMaxSigma] grey levels (std::invalid_argument otherwise); 2^shift() <= 64.
-  explicit SensorNoise(double sigma);
+  explicit SensorNoise(double sigma);  // sigma in [0, kMaxSigma] grey levels
   double sigma() const { return sigma_; }
 
   // One random word's sample, grey levels * 2^kFracBits: the magnitude `Magnitude(word)` (16-bit
@@ -53,7 +52,6 @@ class SensorNoise {
   // The signed 16-bit value before the shift, by the quadratic (what the SIMD code evaluates).
   int16_t Signed(uint16_t word) const;
   int shift() const { return shift_; }
-  const int16_t* levels() const { return signed_.data(); }  // Signed() of every word
 
   // The coefficient tables the SIMD code looks up: coefficient k (0 constant, 1 linear, 2 quadratic,
   // all unsigned 16-bit) of body segment (word >> 10) & 31 or tail segment (word >> 5) & 31. A
