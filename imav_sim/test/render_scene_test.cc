@@ -168,11 +168,11 @@ TEST_F(RenderSceneTest, DistractorsHideFramesInFrontAndAreHiddenBehindWalls) {
 }
 
 TEST_F(RenderSceneTest, PaintersOrderDrawsWhatTheDepthBufferDraws) {
-  // Without distractors the scene is drawn without a depth buffer; a box buried under the ground
-  // (hidden from every pose) turns the depth buffer on. Seen from outside, beside and above the
-  // house, through both openings, inside the window and in the house, the images must agree but
-  // where the depth buffer cannot resolve two interior faces meeting at a corner: a few pixels,
-  // which then differ by at most the sun's share of the interior's shading (the faces share their
+  // Without distractors the scene is drawn without a depth buffer, its interior clipped to the
+  // openings' images; a box buried under the ground (hidden from every pose) turns the depth
+  // buffer on. Seen from outside, beside and above the house, through both openings (also close
+  // and oblique), inside the window and in the house, the images must agree but where the depth
+  // buffer cannot resolve two interior faces meeting at a corner: a few pixels, which then differ by at most the sun's share of the interior's shading (the faces share their
   // albedo). Drawing a face out of order would repaint whole areas with another colour.
   const double x = m_.arena.FacadeX();
   const std::vector<Eigen::Isometry3d> poses = {
@@ -181,7 +181,8 @@ TEST_F(RenderSceneTest, PaintersOrderDrawsWhatTheDepthBufferDraws) {
       test::OpticalInWorld(m_, 8.0, -1.5, 1.5, 10.0, 15.0),   test::OpticalInWorld(m_, x + 0.05, -1.5, 1.5, 20.0),
       test::OpticalInWorld(m_, 12.0, -1.5, 1.5, 180.0),       test::OpticalInWorld(m_, 13.0, 1.0, 1.0, 140.0, -20.0),
       test::OpticalInWorld(m_, 11.0, 0.0, 2.5, 90.0),         test::OpticalInWorld(m_, 2.0, 0.0, 6.0, 0.0, 30.0),
-      test::OpticalInWorld(m_, 22.0, 3.0, 1.0, 160.0)};
+      test::OpticalInWorld(m_, 22.0, 3.0, 1.0, 160.0),       test::OpticalInWorld(m_, x - 0.5, -0.5, 1.2, -40.0),
+      test::OpticalInWorld(m_, x - 1.0, 1.0, 0.6, 30.0, -10.0)};
   const RenderSettings plain = test::NoiseFree();
   RenderSettings buried = plain;
   buried.distractors.push_back({{x + 2.0, -1.0, -6.0}, {x + 3.0, 1.0, -5.0}, {1.0, 0.0, 0.0}});

@@ -13,12 +13,16 @@
 // pixel. Nothing of the house or the ground can hide a part of the façade seen from in front of it
 // (the bars are culled from behind), so they are painted without a depth test, which also blends
 // the door's foot correctly over the ground; distractors come last, depth-tested, in front or not.
-// Other edges (house against sky, ground against wall) are not anti-aliased.
+// Other edges (house against sky, ground against wall) are not anti-aliased. Seen from outside the
+// house, its interior shows only through the door and the window, so in painter's order it is
+// drawn only inside the scissor boxes of their images: fragments the hull would paint over anyway
+// are most of llvmpipe's work near the house (the depth-buffered path draws it whole).
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/glext.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <optional>
@@ -217,6 +221,48 @@ double RingMargin(const Landmark& lm, const Eigen::Vector3d& camera_in_world, do
   return margin;
 }
 
+// A scissor box in window pixels (origin bottom left).
+struct PixelBox {
+  GLint x = 0, y = 0;
+  GLsizei width = 0, height = 0;
+};
+
+// The boxes of the pinhole view the house's interior can show in: one per façade opening in view,
+// none when no opening faces the camera; nullopt (no clipping) when the camera is in or at the
+// house, or an opening reaches behind it.
+std::optional<std::vector<PixelBox>> InteriorBoxes(const Arena& arena, const PinholeView& p,
+                                                   const Eigen::Isometry3d& optical_in_world) {
+  constexpr double kClearance = 0.1;  // metres: within this of the hull the near plane may cut it open
+  const Eigen::Vector3d camera = optical_in_world.translation();
+  const Box& h = arena.house;
+  if ((camera.array() > h.min.array() - kClearance).all() && (camera.array() < h.max.array() + kClearance).all()) {
+    return std::nullopt;
+  }
+  std::vector<PixelBox> boxes;
+  if (camera.x() >= arena.FacadeX()) return boxes;  // the openings face -x
+  const Eigen::Isometry3d world_to_optical = optical_in_world.inverse(Eigen::Isometry);
+  for (const Landmark* lm : arena.Landmarks()) {
+    const FacadeRect& o = lm->opening;
+    double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+    for (const double y : {o.y0, o.y1}) {
+      for (const double z : {o.z0, o.z1}) {
+        const Eigen::Vector3d c = world_to_optical * Eigen::Vector3d(arena.FacadeX(), y, z);
+        if (c.z() <= kNear) return std::nullopt;
+        // Window coordinates: x = u + 0.5, y from the bottom = height - 0.5 - v.
+        const double wx = p.fx * c.x() / c.z() + p.cx + 0.5, wy = p.height - 0.5 - (p.fy * c.y() / c.z() + p.cy);
+        lo_x = std::min(lo_x, wx), hi_x = std::max(hi_x, wx), lo_y = std::min(lo_y, wy), hi_y = std::max(hi_y, wy);
+      }
+    }
+    // Two pixels of margin: fragments are the pixels whose centres the projected opening covers.
+    const double x0 = std::max(std::floor(lo_x) - 2, 0.0), x1 = std::min(std::ceil(hi_x) + 2, double(p.width));
+    const double y0 = std::max(std::floor(lo_y) - 2, 0.0), y1 = std::min(std::ceil(hi_y) + 2, double(p.height));
+    if (x1 > x0 && y1 > y0) {
+      boxes.push_back({GLint(x0), GLint(y0), GLsizei(x1 - x0), GLsizei(y1 - y0)});
+    }
+  }
+  return boxes;
+}
+
 class OsMesaRenderer final : public Renderer {
  public:
   OsMesaRenderer(const Arena& arena, DistortionMap map) : arena_(arena), map_(std::move(map)) {}
@@ -239,10 +285,10 @@ class OsMesaRenderer final : public Renderer {
   std::vector<uint8_t> default_buffer_ = std::vector<uint8_t>(4 * 4 * 4);  // OSMesa needs one; unused
   Program scene_program_, frame_program_;
   GLuint scene_vao_ = 0, scene_vbo_ = 0, frame_vao_ = 0, frame_vbo_ = 0;
-  GLuint fbo_ = 0, colour_ = 0, depth_ = 0;
-  GLsizei static_vertices_ = 0, distractor_vertices_ = 0;
+  GLuint fbo_ = 0, depth_fbo_ = 0, colour_ = 0, depth_ = 0;  // the colour buffer alone, and with depth
+  GLsizei static_vertices_ = 0, distractor_vertices_ = 0, interior_begin_ = 0, interior_end_ = 0;
   std::optional<std::vector<Distractor>> uploaded_distractors_;
-  Mesh static_mesh_;
+  StaticScene static_scene_;
   std::vector<uint8_t> pinhole_;    // one read-back sub-frame
   std::vector<uint16_t> blur_sum_;  // sum of sub-frames
   std::vector<uint8_t> blurred_;    // their average
@@ -253,6 +299,7 @@ OsMesaRenderer::~OsMesaRenderer() {
   if (!context_) return;
   if (MakeCurrent(nullptr)) {
     glDeleteFramebuffers(1, &fbo_);
+    glDeleteFramebuffers(1, &depth_fbo_);
     glDeleteRenderbuffers(1, &colour_);
     glDeleteRenderbuffers(1, &depth_);
     glDeleteBuffers(1, &scene_vbo_);
@@ -313,7 +360,7 @@ bool OsMesaRenderer::Init(std::string* error) {
   glGenVertexArrays(1, &frame_vao_);
   glGenBuffers(1, &frame_vbo_);
   DescribeVertices(frame_vao_, frame_vbo_, {3, 3, 4, 4}, sizeof(FrameVertex));
-  static_mesh_ = StaticSceneMesh(arena_);
+  static_scene_ = StaticSceneMesh(arena_);
 
   glGenRenderbuffers(1, &colour_);
   glBindRenderbuffer(GL_RENDERBUFFER, colour_);
@@ -321,12 +368,15 @@ bool OsMesaRenderer::Init(std::string* error) {
   glGenRenderbuffers(1, &depth_);
   glBindRenderbuffer(GL_RENDERBUFFER, depth_);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, p.width, p.height);
-  glGenFramebuffers(1, &fbo_);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    return SetError(error, "the framebuffer is incomplete"), false;
+  // A depth attachment costs llvmpipe time on every tile even with the depth test off.
+  for (GLuint* fbo : {&fbo_, &depth_fbo_}) {
+    glGenFramebuffers(1, fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, *fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_);
+    if (fbo == &depth_fbo_) glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      return SetError(error, "the framebuffer is incomplete"), false;
+    }
   }
 
   // Core in 4.5 but not among libOSMesa's exported symbols: look it up.
@@ -345,12 +395,14 @@ bool OsMesaRenderer::Init(std::string* error) {
 }
 
 void OsMesaRenderer::UploadScene(const std::vector<Distractor>& distractors) {
-  Mesh all = static_mesh_;
+  Mesh all = static_scene_.vertices;
   const Mesh boxes = DistractorMesh(distractors);
   all.insert(all.end(), boxes.begin(), boxes.end());
   glBindBuffer(GL_ARRAY_BUFFER, scene_vbo_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(MeshVertex)), all.data(), GL_STATIC_DRAW);
-  static_vertices_ = static_cast<GLsizei>(static_mesh_.size());
+  static_vertices_ = static_cast<GLsizei>(static_scene_.vertices.size());
+  interior_begin_ = static_cast<GLsizei>(static_scene_.interior_begin);
+  interior_end_ = static_cast<GLsizei>(static_scene_.interior_end);
   distractor_vertices_ = static_cast<GLsizei>(boxes.size());
   uploaded_distractors_ = distractors;
 }
@@ -369,16 +421,29 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
     glUniform1f(program.exposure, static_cast<float>(s.exposure));
   };
 
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  const bool depth = distractor_vertices_ > 0;
+  glBindFramebuffer(GL_FRAMEBUFFER, depth ? depth_fbo_ : fbo_);
   glViewport(0, 0, p.width, p.height);
   const Eigen::Vector3d sky = (arena_.sky_colour * s.exposure).cwiseMin(1.0);
   glClearColor(static_cast<float>(sky.x()), static_cast<float>(sky.y()), static_cast<float>(sky.z()), 1.0f);
-  const bool depth = distractor_vertices_ > 0;
   glClear(depth ? GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT);
   set_uniforms(scene_program_);
   glBindVertexArray(scene_vao_);
+  const std::optional<std::vector<PixelBox>> interior =
+      depth ? std::nullopt : InteriorBoxes(arena_, p, optical_in_world);
   if (depth) glEnable(GL_DEPTH_TEST);
-  glDrawArrays(GL_TRIANGLES, 0, static_vertices_);
+  if (!interior) {
+    glDrawArrays(GL_TRIANGLES, 0, static_vertices_);
+  } else {
+    glDrawArrays(GL_TRIANGLES, 0, interior_begin_);
+    glEnable(GL_SCISSOR_TEST);
+    for (const PixelBox& b : *interior) {
+      glScissor(b.x, b.y, b.width, b.height);
+      glDrawArrays(GL_TRIANGLES, interior_begin_, interior_end_ - interior_begin_);
+    }
+    glDisable(GL_SCISSOR_TEST);
+    glDrawArrays(GL_TRIANGLES, interior_end_, static_vertices_ - interior_end_);
+  }
 
   // The frames over the wall: blended by coverage, neither testing nor writing depth.
   const Eigen::Vector3d camera = optical_in_world.translation();

@@ -71,8 +71,8 @@ enum class Part { kCavity, kReveal, kHull };
 
 }  // namespace
 
-Mesh StaticSceneMesh(const Arena& arena) {
-  Mesh mesh;
+StaticScene StaticSceneMesh(const Arena& arena) {
+  Mesh mesh, floor_cell;
   // Ground as a 3x3 grid around the house footprint, so its cells share whole edges (no cracks).
   const Vector3d up = Vector3d::UnitZ();
   const double gx0 = arena.ground_centre.x() - arena.ground_size.x() / 2;
@@ -87,7 +87,7 @@ Mesh StaticSceneMesh(const Arena& arena) {
       if (xs[i + 1] - xs[i] < kEps || ys[j + 1] - ys[j] < kEps) continue;
       const bool floor = i == 1 && j == 1;
       AddQuad({xs[i], ys[j], 0}, {xs[i + 1], ys[j], 0}, {xs[i + 1], ys[j + 1], 0}, {xs[i], ys[j + 1], 0}, up,
-              floor ? arena.interior_colour : arena.ground_colour, &mesh);
+              floor ? arena.interior_colour : arena.ground_colour, floor ? &floor_cell : &mesh);
     }
   }
 
@@ -141,8 +141,14 @@ Mesh StaticSceneMesh(const Arena& arena) {
       }
     }
   }
-  for (const Mesh& part : parts) mesh.insert(mesh.end(), part.begin(), part.end());
-  return mesh;
+  StaticScene scene;
+  scene.vertices = std::move(mesh);
+  scene.interior_begin = scene.vertices.size();
+  for (const Mesh* m : {&floor_cell, &parts[size_t(Part::kCavity)], &parts[size_t(Part::kReveal)]}) scene.vertices.insert(scene.vertices.end(), m->begin(), m->end());
+  scene.interior_end = scene.vertices.size();
+  const Mesh& hull = parts[size_t(Part::kHull)];
+  scene.vertices.insert(scene.vertices.end(), hull.begin(), hull.end());
+  return scene;
 }
 
 std::vector<FrameVertex> FrameRingMesh(const Arena& arena, const std::array<double, 2>& margins) {

@@ -20,9 +20,15 @@ using Mesh = std::vector<MeshVertex>;  // a triangle list
 
 // Ground (cut around the house, whose floor has the interior colour) and the visible surface of the
 // house's solids, in an order that draws it right from any viewpoint above the ground without a
-// depth test (back faces culled): ground, the cavity's faces, the reveals of the openings, the
-// hull's faces. Hull faces have the wall colour, the others the interior colour.
-Mesh StaticSceneMesh(const Arena& arena);
+// depth test (back faces culled): the ground outside the house, then the interior (the floor, the
+// cavity's faces, the reveals of the openings), then the hull's faces. Hull faces have the wall
+// colour, the others the interior colour. From outside the house the interior shows only through
+// the façade's openings, so a renderer may clip it to them.
+struct StaticScene {
+  Mesh vertices;
+  size_t interior_begin = 0, interior_end = 0;  // the interior's vertices
+};
+StaticScene StaticSceneMesh(const Arena& arena);
 
 // A painted frame (the door's or the window's) for the anti-aliased pass: its pixels' coverage is
 // computed exactly from two rectangles on the façade plane, coverage(outer) - coverage(opening),
