@@ -28,6 +28,7 @@
   <!-- Time -->
   <arg name="lockstep" default="true" doc="true: the simulator waits for the mission's ack every frame (deterministic); false: free running"/>
   <arg name="real_time_factor" default="1.0" doc="free running only: 1 = real time, 0 = as fast as possible"/>
+  <arg name="command_latency_frames" default="1" doc="lockstep only: 1 = the mission's answer to a frame acts one camera period (33 ms) later, as a real link's latency would have it, and the simulator steps that period while the stack thinks (twice as fast on two cores); 0 = it acts at once"/>
   <!-- Recording -->
   <arg name="record" default="false" doc="record a rosbag of the stack's topics"/>
   <arg name="bag" default="$(optenv PWD /tmp)/imav_mission.bag" doc="where record:=true writes the bag"/>
@@ -108,6 +109,7 @@
     <param name="camera_cut_time" value="$(arg camera_cut_time)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="command_latency_frames" value="$(arg command_latency_frames)"/>
   </group>
 
   <!-- rosbag record takes the topics as regular expressions (-e), matched whole. With sim time it

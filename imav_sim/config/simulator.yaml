@@ -15,6 +15,9 @@ start_yaw_deg: 0.0
 # Time. Lockstep: one camera period, then sim/tick, then wait for sim/ack with the tick's stamp.
 lockstep: true
 lockstep_timeout_s: 2.0    # wall seconds without an ack before warning and going on
+command_latency_frames: 0  # lockstep: 0 = the answer to a tick acts from that tick's instant on;
+                           # 1 = from the next camera instant (one period of actuation latency),
+                           # and the simulator steps the next period while the stack answers
 tick_subscribers: 1        # lockstep: listeners on sim/tick to wait for before the first period
 startup_timeout_s: 20.0    # wall seconds to wait for them before starting anyway
 real_time_factor: 1.0      # free running only: 1 = real time, 0 = as fast as possible

@@ -5,6 +5,9 @@
 // navdata, sonar, ground truth and tf, collisions, then image, camera_info and ground-truth
 // corners), then sim/tick. In lockstep it waits until sim/ack returns that tick's stamp (or a
 // wall-clock timeout); free running it paces itself by real_time_factor (0 = as fast as possible).
+// With command_latency_frames 1 (lockstep only) the answer to a tick acts one period later, so the
+// next period is stepped and rendered while the stack answers; its data is still published only
+// after the ack, so every consumer sees the same messages in the same order as without latency.
 // Commands and acks are received on a callback queue of their own, served by one thread, so they
 // are handled in the order they were published and never wait for the nodelet manager's workers.
 #include <geometry_msgs/Twist.h>
@@ -23,6 +26,7 @@
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "imav_common/names.h"
@@ -131,13 +135,15 @@ class SimulatorNodelet : public nodelet::Nodelet {
     requests_.push_back(r);
   }
 
-  // Commands that arrived since the last period, in arrival order.
-  void ApplyRequests(Simulator* sim) {
+  // Commands that arrived since the last call, in arrival order.
+  std::vector<Request> TakeRequests() {
     std::vector<Request> todo;
-    {
-      std::lock_guard<std::mutex> lock(request_mutex_);
-      todo.swap(requests_);
-    }
+    std::lock_guard<std::mutex> lock(request_mutex_);
+    todo.swap(requests_);
+    return todo;
+  }
+
+  void ApplyRequests(const std::vector<Request>& todo, Simulator* sim) {
     for (const Request& r : todo) {
       if (r.kind == RequestKind::kCommand) {
         sim->SetCommand(r.command);
@@ -230,15 +236,29 @@ class SimulatorNodelet : public nodelet::Nodelet {
     }
     Simulator sim(arena_, camera_, mount_, settings_.config, std::move(renderer));
     NODELET_INFO("simulating at %.0f Hz physics, %s", settings_.config.physics_rate,
-                 settings_.lockstep ? "lockstep" : "free running");
+                 !settings_.lockstep                         ? "free running"
+                 : settings_.command_latency_frames == 1 ? "lockstep, commands act one frame after their tick"
+                                                         : "lockstep");
+    if (!settings_.lockstep && settings_.command_latency_frames != 0) {
+      NODELET_WARN("command_latency_frames applies in lockstep only: free running, commands act when they arrive");
+    }
     PublishClock(0.0);
     if (settings_.lockstep) WaitForTickSubscribers();
+    const bool delayed = settings_.lockstep && settings_.command_latency_frames == 1;
+    std::vector<Request> answered;  // delayed: the answers to the last published tick
+    std::optional<double> published;  // delayed: the end of the last published period
     PeriodOutput out;
     bool cut_logged = false;
     const auto wall_start = std::chrono::steady_clock::now();
     while (!stop_ && ros::ok()) {
-      ApplyRequests(&sim);
+      ApplyRequests(delayed ? answered : TakeRequests(), &sim);
       sim.RunPeriod(&out);
+      if (delayed) {
+        // Acks and commands share one ordered queue: once the ack is in, so is the whole answer.
+        if (published) WaitForAck(ros::Time(*published));
+        answered = TakeRequests();
+        published = out.end;
+      }
       Publish(&out, sim);
       if (!out.has_frame && !cut_logged) {
         NODELET_WARN("t=%.3f: camera cut (camera_cut_time %.3f s): no more images", out.end,
@@ -246,7 +266,7 @@ class SimulatorNodelet : public nodelet::Nodelet {
         cut_logged = true;
       }
       if (settings_.lockstep) {
-        WaitForAck(ros::Time(out.end));
+        if (!delayed) WaitForAck(ros::Time(out.end));  // delayed: waited before the next Publish
       } else if (settings_.real_time_factor > 0) {
         // Pace: sim time end / rtf after the start, in wall time; shutdown interrupts the wait.
         const auto due = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(

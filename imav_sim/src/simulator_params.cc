@@ -75,9 +75,13 @@ bool ReadSettings(const ros::NodeHandle& pnh, NodeletSettings* s, std::string* l
   r.Get("lockstep", &s->lockstep);
   r.Get("real_time_factor", &s->real_time_factor);
   r.Get("lockstep_timeout_s", &s->lockstep_timeout_s);
+  r.Get("command_latency_frames", &s->command_latency_frames);
   r.Get("tick_subscribers", &s->tick_subscribers);
   r.Get("startup_timeout_s", &s->startup_timeout_s);
   if (s->tick_subscribers < 1) e << "tick_subscribers must be >= 1; ";
+  if (s->command_latency_frames != 0 && s->command_latency_frames != 1) {
+    e << "command_latency_frames must be 0 or 1 (is " << s->command_latency_frames << "); ";
+  }
   if (!(s->startup_timeout_s > 0 && std::isfinite(s->startup_timeout_s))) e << "startup_timeout_s must be > 0; ";
   if (!(s->real_time_factor >= 0 && std::isfinite(s->real_time_factor))) e << "real_time_factor must be >= 0; ";
   if (!(s->lockstep_timeout_s > 0 && std::isfinite(s->lockstep_timeout_s))) e << "lockstep_timeout_s must be > 0; ";

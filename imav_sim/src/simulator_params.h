@@ -16,6 +16,8 @@ struct NodeletSettings {
   bool lockstep = true;
   double real_time_factor = 1.0;   // free running: 1 = real time, 0 = as fast as possible
   double lockstep_timeout_s = 2.0; // wall seconds to wait for sim/ack before going on
+  int command_latency_frames = 0;  // lockstep: 0, a tick's answer acts from that tick on; 1, from
+                                   // the next one (the next period is simulated meanwhile)
   int tick_subscribers = 1;        // lockstep: listeners on sim/tick to wait for before the first period
                                    // (2 when a recorder must see the flight from its first tick)
   double startup_timeout_s = 20.0; // wall seconds to wait for them
