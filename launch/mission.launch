@@ -48,6 +48,9 @@
        the nodelets itself, in this order: no loader process per nodelet, each subscribing to the
        200 Hz /clock. -->
   <node pkg="imav_common" type="nodelet_stack" name="imav_manager" output="screen" required="true">
+    <!-- With the command latency the simulator renders on one core while the stack runs on the
+         other: llvmpipe rasterises in the simulator's thread instead of contending with it. -->
+    <env if="$(eval str(arg('command_latency_frames')) == '1')" name="LP_NUM_THREADS" value="0"/>
     <param name="num_worker_threads" value="1"/>
     <rosparam param="nodelets">
       - {name: camera_mount_tf, type: imav_common/CameraMountTf}

@@ -182,7 +182,9 @@ TEST_F(RenderSceneTest, PaintersOrderDrawsWhatTheDepthBufferDraws) {
       test::OpticalInWorld(m_, 12.0, -1.5, 1.5, 180.0),       test::OpticalInWorld(m_, 13.0, 1.0, 1.0, 140.0, -20.0),
       test::OpticalInWorld(m_, 11.0, 0.0, 2.5, 90.0),         test::OpticalInWorld(m_, 2.0, 0.0, 6.0, 0.0, 30.0),
       test::OpticalInWorld(m_, 22.0, 3.0, 1.0, 160.0),       test::OpticalInWorld(m_, x - 0.5, -0.5, 1.2, -40.0),
-      test::OpticalInWorld(m_, x - 1.0, 1.0, 0.6, 30.0, -10.0)};
+      test::OpticalInWorld(m_, x - 1.0, 1.0, 0.6, 30.0, -10.0),
+      // A view in which T-junctions between the wall's pieces once left pixels uncovered.
+      test::OpticalInWorld(m_, 5.983, -2.750, 0.393, 29.422, -3.723, 9.173)};
   const RenderSettings plain = test::NoiseFree();
   RenderSettings buried = plain;
   buried.distractors.push_back({{x + 2.0, -1.0, -6.0}, {x + 3.0, 1.0, -5.0}, {1.0, 0.0, 0.0}});

@@ -8,17 +8,58 @@ namespace {
 
 using Eigen::Vector3d;
 
-// Appends the quad a, b, c, d (counter-clockwise seen from the front) as two triangles.
+constexpr double kEps = 1e-6;  // metres: far below any size in the arena, far above rounding
+
+struct Quad {
+  std::array<Vector3d, 4> corners;  // counter-clockwise seen from the front
+  Vector3d normal, albedo;
+};
+
 void AddQuad(const Vector3d& a, const Vector3d& b, const Vector3d& c, const Vector3d& d, const Vector3d& normal,
-             const Vector3d& albedo, Mesh* mesh) {
-  for (const Vector3d* p : {&a, &b, &c, &a, &c, &d}) {
+             const Vector3d& albedo, std::vector<Quad>* quads) {
+  quads->push_back({{a, b, c, d}, normal, albedo});
+}
+
+// Appends `quads` as triangles fanned from each quad's centre through its corners and every corner
+// of `all` that lies inside one of its edges. Pieces of the surface meet along such edges (a wall's
+// foot on the ground, the strips around an opening); with a T-junction there the rasteriser can
+// leave a pixel between them uncovered, through which whatever was drawn before would show.
+void Emit(const std::vector<Quad>& quads, const std::vector<Quad>& all, Mesh* mesh) {
+  auto push = [&](const Vector3d& p, const Quad& q) {
     MeshVertex v{};
     for (int i = 0; i < 3; ++i) {
-      v.position[i] = static_cast<float>((*p)[i]);
-      v.normal[i] = static_cast<float>(normal[i]);
-      v.albedo[i] = static_cast<float>(albedo[i]);
+      v.position[i] = static_cast<float>(p[i]);
+      v.normal[i] = static_cast<float>(q.normal[i]);
+      v.albedo[i] = static_cast<float>(q.albedo[i]);
     }
     mesh->push_back(v);
+  };
+  for (const Quad& q : quads) {
+    std::vector<Vector3d> boundary;
+    for (int e = 0; e < 4; ++e) {
+      const Vector3d& a = q.corners[e];
+      const Vector3d edge = q.corners[(e + 1) % 4] - a;
+      const double length = edge.norm();
+      std::vector<std::pair<double, Vector3d>> inner;
+      for (const Quad& other : all) {
+        for (const Vector3d& p : other.corners) {
+          const double t = (p - a).dot(edge) / (length * length);
+          if (t * length > kEps && (1 - t) * length > kEps && (a + t * edge - p).norm() < kEps &&
+              std::none_of(inner.begin(), inner.end(), [&](const auto& x) { return (x.second - p).norm() < kEps; })) {
+            inner.push_back({t, p});
+          }
+        }
+      }
+      std::sort(inner.begin(), inner.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      boundary.push_back(a);
+      for (const auto& x : inner) boundary.push_back(x.second);
+    }
+    const Vector3d centre = (q.corners[0] + q.corners[1] + q.corners[2] + q.corners[3]) / 4;
+    for (size_t i = 0; i < boundary.size(); ++i) {
+      push(centre, q);
+      push(boundary[i], q);
+      push(boundary[(i + 1) % boundary.size()], q);
+    }
   }
 }
 
@@ -43,8 +84,6 @@ std::array<Face, 6> BoxFaces(const Vector3d& lo, const Vector3d& hi) {
 bool InsideOpen(const Vector3d& p, const Vector3d& lo, const Vector3d& hi) {
   return (p.array() > lo.array()).all() && (p.array() < hi.array()).all();
 }
-
-constexpr double kEps = 1e-6;  // metres: far below any size in the arena, far above rounding
 
 // A rectangle on an axis-aligned plane, in the plane's two other axes (axis + 1, axis + 2 mod 3).
 struct Rect {
@@ -72,7 +111,7 @@ enum class Part { kCavity, kReveal, kHull };
 }  // namespace
 
 StaticScene StaticSceneMesh(const Arena& arena) {
-  Mesh mesh, floor_cell;
+  std::vector<Quad> ground, floor_cell;
   // Ground as a 3x3 grid around the house footprint, so its cells share whole edges (no cracks).
   const Vector3d up = Vector3d::UnitZ();
   const double gx0 = arena.ground_centre.x() - arena.ground_size.x() / 2;
@@ -87,7 +126,7 @@ StaticScene StaticSceneMesh(const Arena& arena) {
       if (xs[i + 1] - xs[i] < kEps || ys[j + 1] - ys[j] < kEps) continue;
       const bool floor = i == 1 && j == 1;
       AddQuad({xs[i], ys[j], 0}, {xs[i + 1], ys[j], 0}, {xs[i + 1], ys[j + 1], 0}, {xs[i], ys[j + 1], 0}, up,
-              floor ? arena.interior_colour : arena.ground_colour, floor ? &floor_cell : &mesh);
+              floor ? arena.interior_colour : arena.ground_colour, floor ? &floor_cell : &ground);
     }
   }
 
@@ -98,7 +137,7 @@ StaticScene StaticSceneMesh(const Arena& arena) {
   const double t = arena.wall_thickness;
   const Vector3d cavity_lo(h.min.x() + t, h.min.y() + t, h.min.z());
   const Vector3d cavity_hi = h.max.array() - t;
-  std::array<Mesh, 3> parts;
+  std::array<std::vector<Quad>, 3> parts;
   for (size_t s = 0; s < arena.solids.size(); ++s) {
     const Box& box = arena.solids[s];
     for (int axis = 0; axis < 3; ++axis) {
@@ -130,7 +169,7 @@ StaticScene StaticSceneMesh(const Arena& arena) {
                             : InsideOpen(centre, h.min, h.max)       ? Part::kReveal
                                                                      : Part::kHull;
           const Vector3d& albedo = part == Part::kHull ? arena.wall_colour : arena.interior_colour;
-          Mesh* out = &parts[static_cast<size_t>(part)];
+          std::vector<Quad>* out = &parts[static_cast<size_t>(part)];
           // (u, v, axis) is right-handed: u, v counter-clockwise seen from +axis.
           if (side > 0) {
             AddQuad(corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1), normal, albedo, out);
@@ -141,13 +180,15 @@ StaticScene StaticSceneMesh(const Arena& arena) {
       }
     }
   }
+  std::vector<Quad> all = ground;
+  for (const auto* group : {&floor_cell, &parts[0], &parts[1], &parts[2]}) all.insert(all.end(), group->begin(), group->end());
   StaticScene scene;
-  scene.vertices = std::move(mesh);
+  Emit(ground, all, &scene.vertices);
   scene.interior_begin = scene.vertices.size();
-  for (const Mesh* m : {&floor_cell, &parts[size_t(Part::kCavity)], &parts[size_t(Part::kReveal)]}) scene.vertices.insert(scene.vertices.end(), m->begin(), m->end());
+  Emit(floor_cell, all, &scene.vertices);
+  for (const Part part : {Part::kCavity, Part::kReveal}) Emit(parts[static_cast<size_t>(part)], all, &scene.vertices);
   scene.interior_end = scene.vertices.size();
-  const Mesh& hull = parts[size_t(Part::kHull)];
-  scene.vertices.insert(scene.vertices.end(), hull.begin(), hull.end());
+  Emit(parts[static_cast<size_t>(Part::kHull)], all, &scene.vertices);
   return scene;
 }
 
@@ -186,12 +227,14 @@ std::vector<FrameVertex> FrameRingMesh(const Arena& arena, const std::array<doub
 }
 
 Mesh DistractorMesh(const std::vector<Distractor>& distractors) {
-  Mesh mesh;
+  std::vector<Quad> quads;
   for (const Distractor& d : distractors) {
     for (const Face& face : BoxFaces(d.min, d.max)) {
-      AddQuad(face.corners[0], face.corners[1], face.corners[2], face.corners[3], face.normal, d.colour, &mesh);
+      AddQuad(face.corners[0], face.corners[1], face.corners[2], face.corners[3], face.normal, d.colour, &quads);
     }
   }
+  Mesh mesh;
+  Emit(quads, {}, &mesh);
   return mesh;
 }
 

@@ -23,7 +23,8 @@ using Mesh = std::vector<MeshVertex>;  // a triangle list
 // depth test (back faces culled): the ground outside the house, then the interior (the floor, the
 // cavity's faces, the reveals of the openings), then the hull's faces. Hull faces have the wall
 // colour, the others the interior colour. From outside the house the interior shows only through
-// the façade's openings, so a renderer may clip it to them.
+// the façade's openings, so a renderer may clip it to them. The surface is watertight: where
+// pieces meet, each one's edge carries the other's corners (no T-junctions).
 struct StaticScene {
   Mesh vertices;
   size_t interior_begin = 0, interior_end = 0;  // the interior's vertices
