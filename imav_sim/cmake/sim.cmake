@@ -37,6 +37,13 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(simulator_interface_rostest ${catkin_EXPORTED_TARGETS} imav_sim_nodelets)
   imav_strict(simulator_interface_rostest)
 
+  add_rostest_gtest(simulator_latency_rostest test/simulator_latency_0.test test/simulator_latency_rostest.cc)
+  add_rostest(test/simulator_latency_1.test DEPENDENCIES simulator_latency_rostest)
+  target_include_directories(simulator_latency_rostest PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(simulator_latency_rostest ${catkin_LIBRARIES})
+  add_dependencies(simulator_latency_rostest ${catkin_EXPORTED_TARGETS} imav_sim_nodelets)
+  imav_strict(simulator_latency_rostest)
+
   add_rostest_gtest(simulator_bad_input_rostest test/simulator_bad_input.test test/simulator_bad_input_rostest.cc)
   target_include_directories(simulator_bad_input_rostest PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(simulator_bad_input_rostest ${catkin_LIBRARIES})
