@@ -16,4 +16,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/mission_dark.test)
   # Lockstep: two live flights with one seed are identical.
   add_rostest(test/mission_repeat.test)
+  add_rostest(test/mission_repeat_no_latency.test)
 endif()
