@@ -68,6 +68,7 @@ void PeriodOutput::Clear() {
   has_frame = false;
   frame.corners.clear();
   frame.rendered = false;
+  frame.undeveloped = false;
   frame.render_error.clear();
 }
 
@@ -203,9 +204,17 @@ void Simulator::CaptureFrame(PeriodOutput* out) {
   f.optical_in_world = mid;
   f.corners = ProjectCorners(arena_, camera_, mid);
   if (renderer_) {
-    f.rendered = renderer_->Render(end, start, config_.render, MixSeed(config_.seed, kRenderNoiseStream + f.index),
-                                   &f.rgb, &f.render_error);
+    f.noise_seed = MixSeed(config_.seed, kRenderNoiseStream + f.index);
+    f.rendered = renderer_->Draw(end, start, config_.render, &f.slot, &f.render_error);
+    f.undeveloped = f.rendered;
+    if (!config_.develop_later) Develop(&f);
   }
+}
+
+void Simulator::Develop(CameraFrame* frame) {
+  if (!frame->undeveloped) return;
+  renderer_->Develop(frame->slot, config_.render, frame->noise_seed, &frame->rgb);
+  frame->undeveloped = false;
 }
 
 }  // namespace imav::sim

@@ -8,6 +8,9 @@
 // With command_latency_frames 1 (lockstep only) the answer to a tick acts one period later, so the
 // next period is stepped and rendered while the stack answers; its data is still published only
 // after the ack, so every consumer sees the same messages in the same order as without latency.
+// A publisher thread makes each period's image (lens distortion and noise) and publishes the
+// period while the simulation thread steps and draws the next one; periods are handed over one at
+// a time, in order.
 // Commands and acks are received on a callback queue of their own, served by one thread, so they
 // are handled in the order they were published and never wait for the nodelet manager's workers.
 #include <geometry_msgs/Twist.h>
@@ -41,6 +44,10 @@ class SimulatorNodelet : public nodelet::Nodelet {
   ~SimulatorNodelet() override {
     stop_ = true;
     ack_cv_.notify_all();
+    {
+      std::lock_guard<std::mutex> lock(publish_mutex_);  // HandOver may be waiting
+    }
+    publish_cv_.notify_all();
     if (thread_.joinable()) thread_.join();
     if (spinner_) spinner_->stop();
   }
@@ -234,7 +241,11 @@ class SimulatorNodelet : public nodelet::Nodelet {
       renderer = MakeOsMesaRenderer(arena_, camera_, &error);  // in this thread: the GL context lives here
       if (!renderer) NODELET_ERROR("no camera images: the renderer failed: %s", error.c_str());
     }
-    Simulator sim(arena_, camera_, mount_, settings_.config, std::move(renderer));
+    // The images are made on the publisher thread, while the next period is stepped and drawn.
+    SimulatorConfig config = settings_.config;
+    config.develop_later = true;
+    Simulator sim(arena_, camera_, mount_, config, std::move(renderer));
+    std::thread publisher(&SimulatorNodelet::PublishLoop, this, &sim);
     NODELET_INFO("simulating at %.0f Hz physics, %s", settings_.config.physics_rate,
                  !settings_.lockstep                         ? "free running"
                  : settings_.command_latency_frames == 1 ? "lockstep, commands act one frame after their tick"
@@ -259,21 +270,56 @@ class SimulatorNodelet : public nodelet::Nodelet {
         answered = TakeRequests();
         published = out.end;
       }
-      Publish(&out, sim);
+      const double end = out.end;
       if (!out.has_frame && !cut_logged) {
-        NODELET_WARN("t=%.3f: camera cut (camera_cut_time %.3f s): no more images", out.end,
+        NODELET_WARN("t=%.3f: camera cut (camera_cut_time %.3f s): no more images", end,
                      settings_.config.camera_cut_time);
         cut_logged = true;
       }
+      HandOver(&out);
       if (settings_.lockstep) {
-        if (!delayed) WaitForAck(ros::Time(out.end));  // delayed: waited before the next Publish
+        if (!delayed) WaitForAck(ros::Time(end));  // delayed: waited before the next hand-over
       } else if (settings_.real_time_factor > 0) {
         // Pace: sim time end / rtf after the start, in wall time; shutdown interrupts the wait.
         const auto due = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                          std::chrono::duration<double>(out.end / settings_.real_time_factor));
+                                          std::chrono::duration<double>(end / settings_.real_time_factor));
         std::unique_lock<std::mutex> lock(ack_mutex_);
         ack_cv_.wait_until(lock, due, [&] { return stop_.load(); });
       }
+    }
+    {
+      std::lock_guard<std::mutex> lock(publish_mutex_);
+      simulation_over_ = true;
+    }
+    publish_cv_.notify_all();
+    publisher.join();
+  }
+
+  // Gives the publisher `out` once it has published the period before (so at most one period is
+  // in its hands, and a frame's renderer buffer is free again two periods on).
+  void HandOver(PeriodOutput* out) {
+    std::unique_lock<std::mutex> lock(publish_mutex_);
+    publish_cv_.wait(lock, [&] { return stop_ || (!handed_ && !publishing_); });
+    if (stop_) return;
+    handed_ = std::move(*out);
+    publish_cv_.notify_all();
+  }
+
+  // The publisher thread: makes each handed-over period's image and publishes the period, in order.
+  void PublishLoop(Simulator* sim) {
+    std::unique_lock<std::mutex> lock(publish_mutex_);
+    for (;;) {
+      publish_cv_.wait(lock, [&] { return handed_ || simulation_over_; });
+      if (!handed_) return;
+      PeriodOutput out = std::move(*handed_);
+      handed_.reset();
+      publishing_ = true;
+      lock.unlock();
+      sim->Develop(&out.frame);
+      Publish(&out, *sim);
+      lock.lock();
+      publishing_ = false;
+      publish_cv_.notify_all();
     }
   }
 
@@ -294,6 +340,10 @@ class SimulatorNodelet : public nodelet::Nodelet {
   std::vector<Request> requests_;
   std::mutex ack_mutex_;
   std::condition_variable ack_cv_;
+  std::mutex publish_mutex_;  // the hand-over to the publisher thread
+  std::condition_variable publish_cv_;
+  std::optional<PeriodOutput> handed_;
+  bool publishing_ = false, simulation_over_ = false;
   ros::Time acked_;
   std::mutex throttle_mutex_;
   std::map<std::string, std::chrono::steady_clock::time_point> last_logged_;

@@ -39,9 +39,19 @@ class Renderer {
   // With motion blur, the optical frame moves linearly and rotates over the exposure from
   // `optical_in_world_start` to `optical_in_world` (pass the same pose for none).
   // `noise_seed` makes the sensor noise reproducible. False with a reason in `error`.
-  virtual bool Render(const Eigen::Isometry3d& optical_in_world, const Eigen::Isometry3d& optical_in_world_start,
-                      const RenderSettings& settings, uint64_t noise_seed, std::vector<uint8_t>* rgb,
-                      std::string* error) = 0;
+  // Draw, then Develop.
+  bool Render(const Eigen::Isometry3d& optical_in_world, const Eigen::Isometry3d& optical_in_world_start,
+              const RenderSettings& settings, uint64_t noise_seed, std::vector<uint8_t>* rgb, std::string* error);
+
+  // Render's two halves, for a caller that finishes images on another thread. Draw renders the
+  // view into one of two buffers and names it in `slot` (false with a reason in `error`); Develop
+  // applies the lens distortion and the sensor noise to a drawn slot, with the settings Draw was
+  // given. The second Draw after the one that filled a slot overwrites it, so its Develop may run
+  // on another thread while the next Draw runs, and must be over before the Draw after that;
+  // Develop calls must not overlap each other.
+  virtual bool Draw(const Eigen::Isometry3d& optical_in_world, const Eigen::Isometry3d& optical_in_world_start,
+                    const RenderSettings& settings, int* slot, std::string* error) = 0;
+  virtual void Develop(int slot, const RenderSettings& settings, uint64_t noise_seed, std::vector<uint8_t>* rgb) = 0;
 };
 
 // The OSMesa renderer for `arena` seen through `camera` (its distortion applied to the image).

@@ -42,6 +42,7 @@ struct SimulatorConfig {
   Eigen::Vector3d start_position = Eigen::Vector3d::Zero();  // base_link; z below the hull's half height: on the floor
   double start_yaw = 0.0;             // rad
   uint64_t seed = 1;
+  bool develop_later = false;  // frames are drawn in RunPeriod and their images made by Develop
 };
 
 // Empty when usable, else what is wrong (names the field).
@@ -67,7 +68,10 @@ struct CameraFrame {
   Eigen::Isometry3d optical_in_world = Eigen::Isometry3d::Identity();  // true pose at `stamp`
   std::vector<LandmarkTruth> corners;
   bool rendered = false;
-  std::vector<uint8_t> rgb;              // width * height * 3, rows top-down, when rendered
+  std::vector<uint8_t> rgb;              // width * height * 3, rows top-down, when rendered (and developed)
+  bool undeveloped = false;              // develop_later: drawn, the image still to be made
+  int slot = 0;                          // the renderer's buffer that holds it
+  uint64_t noise_seed = 0;
   std::string render_error;              // why not rendered, when a renderer was given
 };
 
@@ -104,6 +108,9 @@ class Simulator {
   void Step(PeriodOutput* out);
   // Steps up to and including the next camera instant; `out` is cleared first.
   void RunPeriod(PeriodOutput* out);
+  // develop_later: makes the image of a frame RunPeriod drew, which may happen on another thread
+  // while the next RunPeriod runs, and must be over before the one after that (Renderer::Develop).
+  void Develop(CameraFrame* frame);
 
   double Now() const { return static_cast<double>(step_) * dt_; }
   int64_t StepCount() const { return step_; }

@@ -23,6 +23,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <optional>
@@ -269,14 +270,15 @@ class OsMesaRenderer final : public Renderer {
   ~OsMesaRenderer() override;
 
   bool Init(std::string* error);
-  bool Render(const Eigen::Isometry3d& optical_in_world, const Eigen::Isometry3d& optical_in_world_start,
-              const RenderSettings& settings, uint64_t noise_seed, std::vector<uint8_t>* rgb,
-              std::string* error) override;
+  bool Draw(const Eigen::Isometry3d& optical_in_world, const Eigen::Isometry3d& optical_in_world_start,
+            const RenderSettings& settings, int* slot, std::string* error) override;
+  void Develop(int slot, const RenderSettings& settings, uint64_t noise_seed, std::vector<uint8_t>* rgb) override;
 
  private:
   bool MakeCurrent(std::string* error);
   void UploadScene(const std::vector<Distractor>& distractors);
-  void DrawPinhole(const Eigen::Isometry3d& optical_in_world, const RenderSettings& settings);
+  // Draws the pinhole view and reads it back into `rgba`.
+  void DrawPinhole(const Eigen::Isometry3d& optical_in_world, const RenderSettings& settings, uint8_t* rgba);
   bool CheckGl(const char* what, std::string* error);
 
   Arena arena_;
@@ -289,10 +291,11 @@ class OsMesaRenderer final : public Renderer {
   GLsizei static_vertices_ = 0, distractor_vertices_ = 0, interior_begin_ = 0, interior_end_ = 0;
   std::optional<std::vector<Distractor>> uploaded_distractors_;
   StaticScene static_scene_;
-  std::vector<uint8_t> pinhole_;    // one read-back sub-frame
-  std::vector<uint16_t> blur_sum_;  // sum of sub-frames
-  std::vector<uint8_t> blurred_;    // their average
-  std::optional<SensorNoise> noise_;
+  std::array<std::vector<uint8_t>, 2> views_;  // the slots: drawn views, RGBA rows bottom-up
+  int next_slot_ = 0;
+  std::vector<uint8_t> sub_frame_;  // motion blur: one read-back sub-frame
+  std::vector<uint16_t> blur_sum_;  // and the sum of them
+  std::optional<SensorNoise> noise_;  // Develop's alone
 };
 
 OsMesaRenderer::~OsMesaRenderer() {
@@ -390,7 +393,7 @@ bool OsMesaRenderer::Init(std::string* error) {
   glFrontFace(GL_CCW);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  pinhole_.resize(static_cast<size_t>(p.width) * p.height * 4);
+  for (auto& view : views_) view.resize(static_cast<size_t>(p.width) * p.height * 4);
   return CheckGl("initialisation", error);
 }
 
@@ -407,7 +410,7 @@ void OsMesaRenderer::UploadScene(const std::vector<Distractor>& distractors) {
   uploaded_distractors_ = distractors;
 }
 
-void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, const RenderSettings& s) {
+void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, const RenderSettings& s, uint8_t* rgba) {
   const PinholeView& p = map_.pinhole();
   const Eigen::Matrix4f world_to_clip =
       (OpticalToClip(p, kNear) * optical_in_world.inverse(Eigen::Isometry).matrix()).cast<float>();
@@ -467,13 +470,11 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
     glDisable(GL_DEPTH_TEST);
   }
 
-  glReadPixels(0, 0, p.width, p.height, GL_RGBA, GL_UNSIGNED_BYTE, pinhole_.data());
+  glReadPixels(0, 0, p.width, p.height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
 }
 
-bool OsMesaRenderer::Render(const Eigen::Isometry3d& optical_in_world, const Eigen::Isometry3d& optical_in_world_start,
-                            const RenderSettings& settings, uint64_t noise_seed, std::vector<uint8_t>* rgb,
-                            std::string* error) {
-  if (!rgb) return SetError(error, "no output image given"), false;
+bool OsMesaRenderer::Draw(const Eigen::Isometry3d& optical_in_world, const Eigen::Isometry3d& optical_in_world_start,
+                          const RenderSettings& settings, int* slot, std::string* error) {
   if (!ValidPose(optical_in_world) || !ValidPose(optical_in_world_start)) {
     return SetError(error, "the camera pose must be finite with an orthonormal rotation"), false;
   }
@@ -483,31 +484,44 @@ bool OsMesaRenderer::Render(const Eigen::Isometry3d& optical_in_world, const Eig
     UploadScene(settings.distractors);
   }
 
+  std::vector<uint8_t>& view = views_[next_slot_];
   const int n = settings.motion_blur_samples;
-  const uint8_t* frame = pinhole_.data();
   if (n == 1) {
-    DrawPinhole(optical_in_world, settings);
+    DrawPinhole(optical_in_world, settings, view.data());
   } else {
-    blur_sum_.assign(pinhole_.size(), 0);
+    sub_frame_.resize(view.size());
+    blur_sum_.assign(view.size(), 0);
     for (int k = 0; k < n; ++k) {
-      DrawPinhole(Interpolate(optical_in_world_start, optical_in_world, (k + 0.5) / n), settings);
-      for (size_t i = 0; i < pinhole_.size(); ++i) blur_sum_[i] = static_cast<uint16_t>(blur_sum_[i] + pinhole_[i]);
+      DrawPinhole(Interpolate(optical_in_world_start, optical_in_world, (k + 0.5) / n), settings, sub_frame_.data());
+      for (size_t i = 0; i < view.size(); ++i) blur_sum_[i] = static_cast<uint16_t>(blur_sum_[i] + sub_frame_[i]);
     }
-    blurred_.resize(pinhole_.size());
-    for (size_t i = 0; i < pinhole_.size(); ++i) blurred_[i] = static_cast<uint8_t>((blur_sum_[i] + n / 2) / n);
-    frame = blurred_.data();
+    for (size_t i = 0; i < view.size(); ++i) view[i] = static_cast<uint8_t>((blur_sum_[i] + n / 2) / n);
   }
   if (!CheckGl("rendering", error)) return false;
+  *slot = next_slot_;
+  next_slot_ = 1 - next_slot_;
+  return true;
+}
 
+void OsMesaRenderer::Develop(int slot, const RenderSettings& settings, uint64_t noise_seed, std::vector<uint8_t>* rgb) {
   if (settings.noise_sigma > 0 && (!noise_ || noise_->sigma() != settings.noise_sigma)) {
     noise_.emplace(settings.noise_sigma);
   }
   rgb->resize(static_cast<size_t>(map_.width()) * map_.height() * 3);
-  map_.Apply(frame, settings.noise_sigma > 0 ? &*noise_ : nullptr, noise_seed, rgb->data());
-  return true;
+  map_.Apply(views_[slot].data(), settings.noise_sigma > 0 ? &*noise_ : nullptr, noise_seed, rgb->data());
 }
 
 }  // namespace
+
+bool Renderer::Render(const Eigen::Isometry3d& optical_in_world, const Eigen::Isometry3d& optical_in_world_start,
+                      const RenderSettings& settings, uint64_t noise_seed, std::vector<uint8_t>* rgb,
+                      std::string* error) {
+  if (!rgb) return SetError(error, "no output image given"), false;
+  int slot = 0;
+  if (!Draw(optical_in_world, optical_in_world_start, settings, &slot, error)) return false;
+  Develop(slot, settings, noise_seed, rgb);
+  return true;
+}
 
 std::unique_ptr<Renderer> MakeOsMesaRenderer(const Arena& arena, const CameraModel& camera, std::string* error) {
   DistortionMap map;
