@@ -1,6 +1,7 @@
 // Render time per 640x360 frame (with and without sensor noise) and the distortion remap alone.
 // Run: GALLIUM_DRIVER=llvmpipe LP_NUM_THREADS=0 imav_sim_render_benchmark --benchmark_min_time=2
-// (LP_NUM_THREADS=0 rasterises in the calling thread: one core).
+// (LP_NUM_THREADS=0 rasterises in the calling thread: one core). NearFacade: 2 m in front of the
+// window, the house filling the view, with the default noise.
 #include <benchmark/benchmark.h>
 
 #include "imav_common/config_paths.h"
@@ -18,7 +19,16 @@ Eigen::Isometry3d TakeoffView() {
   return base * mount.BaseToOptical();
 }
 
-void RenderFrame(benchmark::State& state, double noise_sigma) {
+// Two metres in front of the window, where the house fills the view (the mission's approach).
+Eigen::Isometry3d NearFacadeView() {
+  const imav::Arena arena = imav::LoadArena(imav::DefaultArenaPath());
+  const imav::CameraMount mount = imav::LoadCameraMount(imav::DefaultCameraMountPath());
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translation() = arena.window.OpeningCentre(arena.FacadeX()) - Eigen::Vector3d(2.0, 0.0, 0.0);
+  return base * mount.BaseToOptical();
+}
+
+void RenderFrame(benchmark::State& state, double noise_sigma, const Eigen::Isometry3d& pose) {
   std::string error;
   auto renderer = imav::sim::MakeOsMesaRenderer(imav::LoadArena(imav::DefaultArenaPath()),
                                                 imav::LoadCameraInfoYaml(imav::DefaultCameraInfoPath()), &error);
@@ -28,7 +38,6 @@ void RenderFrame(benchmark::State& state, double noise_sigma) {
   }
   RenderSettings settings;
   settings.noise_sigma = noise_sigma;
-  const Eigen::Isometry3d pose = TakeoffView();
   std::vector<uint8_t> rgb;
   uint64_t seed = 0;
   for (auto _ : state) {
@@ -40,8 +49,9 @@ void RenderFrame(benchmark::State& state, double noise_sigma) {
   }
 }
 
-void BM_RenderFrameNoNoise(benchmark::State& state) { RenderFrame(state, 0.0); }
-void BM_RenderFrameWithNoise(benchmark::State& state) { RenderFrame(state, 2.0); }
+void BM_RenderFrameNoNoise(benchmark::State& state) { RenderFrame(state, 0.0, TakeoffView()); }
+void BM_RenderFrameWithNoise(benchmark::State& state) { RenderFrame(state, 2.0, TakeoffView()); }
+void BM_RenderFrameNearFacade(benchmark::State& state) { RenderFrame(state, 2.0, NearFacadeView()); }
 
 // The remap of a frame with noise sigma state.range(0) grey levels by RemapPath state.range(1)
 // (3 = kAvx512, 2 = kAvx2, 1 = kSsse3, 0 = kScalar; -1 = the one Apply picks on this CPU).
@@ -71,6 +81,7 @@ void BM_DistortionRemap(benchmark::State& state) {
 
 BENCHMARK(BM_RenderFrameNoNoise)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_RenderFrameWithNoise)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_RenderFrameNearFacade)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_DistortionRemap)
     ->ArgsProduct({{0, 2}, {-1, 0, 1, 2, 3}})
     ->ArgNames({"sigma", "path"})
