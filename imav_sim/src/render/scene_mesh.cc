@@ -20,8 +20,8 @@ void AddQuad(const Vector3d& a, const Vector3d& b, const Vector3d& c, const Vect
   quads->push_back({{a, b, c, d}, normal, albedo});
 }
 
-// Appends `quads` as triangles fanned from each quad's centre through its corners and every corner
-// of `all` that lies inside one of its edges. Pieces of the surface meet along such edges (a wall's
+// Appends `quads` as triangles: two a quad, or, when corners of `all` lie inside its edges, a fan
+// from its centre through its corners and those. Pieces of the surface meet along such edges (a wall's
 // foot on the ground, the strips around an opening); with a T-junction there the rasteriser can
 // leave a pixel between them uncovered, through which whatever was drawn before would show.
 void Emit(const std::vector<Quad>& quads, const std::vector<Quad>& all, Mesh* mesh) {
@@ -53,6 +53,10 @@ void Emit(const std::vector<Quad>& quads, const std::vector<Quad>& all, Mesh* me
       std::sort(inner.begin(), inner.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
       boundary.push_back(a);
       for (const auto& x : inner) boundary.push_back(x.second);
+    }
+    if (boundary.size() == 4) {  // no T-junction: two triangles, as few as llvmpipe can set up
+      for (int i : {0, 1, 2, 0, 2, 3}) push(boundary[i], q);
+      continue;
     }
     const Vector3d centre = (q.corners[0] + q.corners[1] + q.corners[2] + q.corners[3]) / 4;
     for (size_t i = 0; i < boundary.size(); ++i) {
