@@ -43,10 +43,11 @@ class SimulatorNodelet : public nodelet::Nodelet {
  public:
   ~SimulatorNodelet() override {
     stop_ = true;
-    ack_cv_.notify_all();
-    {
-      std::lock_guard<std::mutex> lock(publish_mutex_);  // HandOver may be waiting
+    // Under each mutex, so that no wait between its check of stop_ and its sleep misses this.
+    for (std::mutex* m : {&ack_mutex_, &publish_mutex_}) {
+      std::lock_guard<std::mutex> lock(*m);
     }
+    ack_cv_.notify_all();
     publish_cv_.notify_all();
     if (thread_.joinable()) thread_.join();
     if (spinner_) spinner_->stop();
@@ -253,6 +254,22 @@ class SimulatorNodelet : public nodelet::Nodelet {
     if (!settings_.lockstep && settings_.command_latency_frames != 0) {
       NODELET_WARN("command_latency_frames applies in lockstep only: free running, commands act when they arrive");
     }
+    try {
+      Simulate(&sim);
+    } catch (const std::exception& e) {
+      NODELET_FATAL("the simulation stopped: %s", e.what());
+    }
+    {
+      std::lock_guard<std::mutex> lock(publish_mutex_);
+      simulation_over_ = true;
+    }
+    publish_cv_.notify_all();
+    publisher.join();
+  }
+
+  // The simulation thread's loop, one camera period at a time, until shutdown.
+  void Simulate(Simulator* simulator) {
+    Simulator& sim = *simulator;
     PublishClock(0.0);
     if (settings_.lockstep) WaitForTickSubscribers();
     const bool delayed = settings_.lockstep && settings_.command_latency_frames == 1;
@@ -265,7 +282,8 @@ class SimulatorNodelet : public nodelet::Nodelet {
       ApplyRequests(delayed ? answered : TakeRequests(), &sim);
       sim.RunPeriod(&out);
       if (delayed) {
-        // Acks and commands share one ordered queue: once the ack is in, so is the whole answer.
+        // Acks and commands share one ordered queue: once the ack is in, so is the whole answer
+        // (from publishers in this process, as in mission.launch: TCP links keep no order).
         if (published) WaitForAck(ros::Time(*published));
         answered = TakeRequests();
         published = out.end;
@@ -287,12 +305,6 @@ class SimulatorNodelet : public nodelet::Nodelet {
         ack_cv_.wait_until(lock, due, [&] { return stop_.load(); });
       }
     }
-    {
-      std::lock_guard<std::mutex> lock(publish_mutex_);
-      simulation_over_ = true;
-    }
-    publish_cv_.notify_all();
-    publisher.join();
   }
 
   // Gives the publisher `out` once it has published the period before (so at most one period is
@@ -315,8 +327,12 @@ class SimulatorNodelet : public nodelet::Nodelet {
       handed_.reset();
       publishing_ = true;
       lock.unlock();
-      sim->Develop(&out.frame);
-      Publish(&out, *sim);
+      try {
+        sim->Develop(&out.frame);
+        Publish(&out, *sim);
+      } catch (const std::exception& e) {  // the period is lost, the simulation goes on
+        NODELET_ERROR("t=%.3f: the period could not be published: %s", out.end, e.what());
+      }
       lock.lock();
       publishing_ = false;
       publish_cv_.notify_all();

@@ -1,7 +1,8 @@
 // The lockstep command latency: a take-off sent in answer to tick k acts from that tick's instant
 // t_k (command_latency_frames 0) or from the next camera instant t_k + 1/30 s (1). Navdata reports
-// the drone's state at 50 Hz, so every sample stamped up to the moment it acts says landed, and the
-// first one stamped more than a navdata period after it says taking off.
+// the drone's state at its own stamp (50 Hz), so every sample stamped up to the moment it acts
+// says landed, and the first one after it says taking off. A take-off a period late would still
+// read landed there: the first sample comes at most 20 ms after that moment.
 #include <gtest/gtest.h>
 #include <imav_msgs/Navdata.h>
 #include <imav_msgs/SimTick.h>
@@ -37,6 +38,7 @@ class Pilot {
 
   std::mutex mutex_;
   std::vector<std::pair<double, int>> navdata_;  // stamp, state
+  std::vector<double> ticks_;                     // stamps of the ticks counted, from the first
   int connected_ticks_ = 0;
   double takeoff_tick_ = -1.0, last_tick_ = 0.0;
 
@@ -46,13 +48,17 @@ class Pilot {
     {
       std::lock_guard<std::mutex> l(mutex_);
       last_tick_ = tick->header.stamp.toSec();
-      if (Connected()) ++connected_ticks_;
+      if (Connected() && !navdata_.empty()) {
+        ++connected_ticks_;
+        ticks_.push_back(last_tick_);
+      }
       takeoff = connected_ticks_ == kTakeoffTick;
       if (takeoff) takeoff_tick_ = last_tick_;
     }
     if (takeoff) {
       takeoff_pub_.publish(std_msgs::Empty());
-      // Another connection than the ack's: give it time to arrive first (the simulator waits).
+      // Another TCP connection than the ack's, which keeps no order across topics: give it time
+      // to arrive first (the simulator waits for the ack meanwhile).
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
     ack_pub_.publish(*tick);
@@ -79,16 +85,19 @@ TEST(SimulatorLatency, TakeoffActsAfterTheConfiguredLatency) {
   }
   std::lock_guard<std::mutex> l(pilot.mutex_);
   ASSERT_GT(pilot.takeoff_tick_, 0.0) << "the simulator never connected or ticked";
-  const double acts = pilot.takeoff_tick_ + latency_frames / 30.0;
-  const double navdata_period = 1.0 / 50.0;
+  // Camera instants fall on whole physics steps, 33 or 34 ms apart: the one it acts at is a tick's.
+  ASSERT_GT(pilot.ticks_.size(), static_cast<size_t>(kTakeoffTick + latency_frames));
+  const double acts = pilot.ticks_[kTakeoffTick - 1 + latency_frames];
+  ASSERT_EQ(pilot.ticks_[kTakeoffTick - 1], pilot.takeoff_tick_);
   int before = 0, after = 0;
   for (const auto& [stamp, state] : pilot.navdata_) {
-    if (stamp <= acts - 1e-6) {
+    if (stamp <= acts + 1e-6) {
       ++before;
       EXPECT_EQ(state, imav_msgs::Navdata::LANDED) << "at t=" << stamp << ", the take-off acts at " << acts;
-    } else if (stamp > acts + navdata_period + 1e-6) {
+    } else {
       ++after;
       EXPECT_EQ(state, imav_msgs::Navdata::TAKING_OFF) << "at t=" << stamp << ", the take-off acts at " << acts;
+      EXPECT_LE(stamp, acts + 1.0 / 50.0 + 1e-6) << "navdata runs at 50 Hz";
       break;
     }
   }
