@@ -8,6 +8,8 @@ and the same digest of every command the mission sent (logged when the mission e
 Private parameters: seed (1), launch_file (mission.launch), timeout_s (wall seconds per run, 240),
 args (extra roslaunch arguments, a string).
 """
+import collections
+import itertools
 import json
 import os
 import re
@@ -28,6 +30,9 @@ WALL_CLOCK_KEYS = ("wall_time_s", "real_time_factor")
 # without its listeners, or the mission answered every tick at once.
 LOCKSTEP_BROKEN = ("lockstep: no sim/ack", "starting anyway", "NOT lockstep")
 DIGEST = re.compile(r"command digest ([0-9a-f]{16}) over (\d+) answers")
+# A warning or error anywhere in a line (stderr lands inside stdout's buffered lines): level, sim
+# time, text up to the colour reset.
+WARNING = re.compile(r"\[ (WARN|ERROR|FATAL)\] \[[0-9.]+(?:, ([0-9.]+))?\]: ([^\x1b\n]*)")
 
 
 def free_port():
@@ -73,6 +78,35 @@ class Run:
         with open(self.log, errors="replace") as f:
             return f.read()
 
+    def warnings(self):
+        """(sim time, level, text) of every warning and error in the log."""
+        return [(m.group(2) or "", m.group(1), m.group(3)) for m in WARNING.finditer(self.log_text())]
+
+
+def divergence(first, second, runs):
+    """Where two flights' results part: the first differing decision, and the warnings only one
+    run logged, so that a failure in CI says what happened without its logs."""
+    lines = []
+    for i, (a, b) in enumerate(itertools.zip_longest(first["decisions"], second["decisions"])):
+        if a != b:
+            lines.append("first differing decision, #%d:\n  first:  %s\n  second: %s" % (i, a, b))
+            break
+    for run, other in (runs, runs[::-1]):
+        theirs = collections.Counter(other.warnings())
+        only = []
+        for w in run.warnings():
+            if theirs[w] > 0:
+                theirs[w] -= 1
+            else:
+                only.append(w)
+        if only:
+            lines.append("warnings only the %s run logged (sim t, level, text):" % run.name)
+            lines += ["  %s %s %s" % w for w in only[:15]]
+    for key in sorted(set(first) | set(second)):
+        if key != "decisions" and first.get(key) != second.get(key):
+            lines.append("%s: %s != %s" % (key, first.get(key), second.get(key)))
+    return "the two flights differ:\n" + "\n".join(lines)
+
 
 class MissionRepeat(unittest.TestCase):
     def test_same_seed_same_flight(self):
@@ -98,10 +132,8 @@ class MissionRepeat(unittest.TestCase):
             digests.append(DIGEST.findall(run.log_text()))
         first, second = ({k: v for k, v in r.items() if k not in WALL_CLOCK_KEYS} for r in results)
         rospy.loginfo("flights of seed %d: %s", seed, json.dumps({k: v for k, v in first.items() if k != "decisions"}))
-        self.assertEqual(first["final_position"], second["final_position"], "final position")
-        self.assertEqual(first["sim_time_s"], second["sim_time_s"], "sim time")
-        self.assertEqual(first["decisions"], second["decisions"], "decisions")
-        self.assertEqual(first, second, "results")
+        if first != second:
+            self.fail(divergence(first, second, runs) + "\nlogs in " + workdir)
         for run, digest in zip(runs, digests):
             self.assertEqual(len(digest), 1, "%s run: no single command digest in %s" % (run.name, run.log))
         self.assertEqual(digests[0], digests[1], "command digest, answers")
