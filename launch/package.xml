@@ -19,4 +19,5 @@
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>imav_msgs</test_depend>
+  <test_depend>imav_analysis</test_depend>
 </package>

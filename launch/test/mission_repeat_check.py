@@ -3,12 +3,15 @@
 of its own (one master has one /clock), and asserts that the flights are identical: the results
 JSON equal in every field but the wall-clock ones (wall_time_s, real_time_factor), so the final
 ground-truth position bit for bit, the same sim_time_s and the same decisions at the same times,
-and the same digest of every command the mission sent (logged when the mission ends).
+and the same digest of every command the mission sent (logged when the mission ends). Each run
+records a bag; when the flights differ, the failure names the first differing decision, the
+warnings only one run logged and the first message that differs between the bags.
 
 Private parameters: seed (1), launch_file (mission.launch), timeout_s (wall seconds per run, 240),
 args (extra roslaunch arguments, a string).
 """
 import collections
+import io
 import itertools
 import json
 import os
@@ -26,6 +29,11 @@ import rospy
 import rostest
 
 WALL_CLOCK_KEYS = ("wall_time_s", "real_time_factor")
+# Compared message by message in the two runs' bags when the flights differ, in the pipeline's
+# order: the simulator's sensors and truth (the frame corners in view), the detector, PnP, the EKF,
+# the mission (names.h constants).
+COMPARED = ("kImu", "kNavdata", "kGroundTruth", "kGroundTruthCorners", "kLandmarks", "kPnpFrame", "kEkfOdom",
+            "kEkfStatus", "kMissionState")
 # Warnings that a run was not in lockstep: the simulator gave up waiting for an answer or started
 # without its listeners, or the mission answered every tick at once.
 LOCKSTEP_BROKEN = ("lockstep: no sim/ack", "starting anyway", "NOT lockstep")
@@ -50,8 +58,11 @@ class Run:
         self.log = os.path.join(workdir, name + ".log")
         port = free_port()
         env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port, ROS_LOG_DIR=os.path.join(workdir, name))
+        self.bag = os.path.join(workdir, name + ".bag")
+        # The bag (recorded over TCP, never in the loop) tells, when the flights differ, which
+        # message parted first.
         cmd = ["roslaunch", "-p", str(port), launch_file, "headless:=true", "seed:=%d" % seed,
-               "result:=" + self.result] + extra_args
+               "result:=" + self.result, "record:=true", "bag:=" + self.bag] + extra_args
         with open(self.log, "w") as log:
             self.process = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
 
@@ -83,6 +94,51 @@ class Run:
         return [(m.group(2) or "", m.group(1), m.group(3)) for m in WARNING.finditer(self.log_text())]
 
 
+def _blank_run_dependent(msg):
+    """Zeroes what differs in any two runs: wall-clock durations, and the header's sequence number
+    (counted per connection, so from whenever the recorder subscribed)."""
+    msg.header.seq = 0
+    if hasattr(msg, "processing_time_ms"):
+        msg.processing_time_ms = 0.0
+    for estimate in getattr(msg, "estimates", []):
+        estimate.time_us = 0.0
+
+
+def first_bag_difference(runs):
+    """The earliest stamp at which a compared topic holds different messages in the two bags
+    (each bag starts a few periods into its flight, so they are matched by stamp)."""
+    import rosbag
+    from imav_analysis.names import default_names_header, parse_names
+
+    def load(path, compared):
+        by_topic = collections.defaultdict(lambda: collections.defaultdict(list))
+        with rosbag.Bag(path) as bag:
+            for topic, msg, _ in bag.read_messages(topics=compared):
+                _blank_run_dependent(msg)
+                buf = io.BytesIO()
+                msg.serialize(buf)
+                by_topic[topic][msg.header.stamp.to_nsec()].append(buf.getvalue())
+        return by_topic
+
+    try:
+        with open(default_names_header(), encoding="utf-8") as f:
+            topics = parse_names(f.read())["topics"]
+        compared = ["/" + topics[c] for c in COMPARED]
+        a, b = (load(run.bag, compared) for run in runs)
+    except Exception as e:  # a diagnosis only: any unreadable bag is reported, never fatal
+        return "the bags could not be compared (%s: %s)" % (type(e).__name__, e)
+    first = None
+    for topic in compared:
+        for stamp in sorted(set(a[topic]) & set(b[topic])):
+            if a[topic][stamp] != b[topic][stamp]:
+                if first is None or stamp < first[0]:
+                    first = (stamp, topic)
+                break
+    if first is None:
+        return "the bags agree wherever both hold a message on %s" % ", ".join(compared)
+    return "the first message that differs between the bags: %s at t=%.3f s" % (first[1], first[0] * 1e-9)
+
+
 def divergence(first, second, runs):
     """Where two flights' results part: the first differing decision, and the warnings only one
     run logged, so that a failure in CI says what happened without its logs."""
@@ -105,6 +161,7 @@ def divergence(first, second, runs):
     for key in sorted(set(first) | set(second)):
         if key != "decisions" and first.get(key) != second.get(key):
             lines.append("%s: %s != %s" % (key, first.get(key), second.get(key)))
+    lines.append(first_bag_difference(runs))
     return "the two flights differ:\n" + "\n".join(lines)
 
 
