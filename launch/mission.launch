@@ -35,8 +35,8 @@
   <arg name="record_images" default="false" doc="also record the camera images (large)"/>
   <arg name="record_topics" default="/clock /tf /tf_static /cmd_vel /ardrone/takeoff /ardrone/land /ardrone/imu
     /ardrone/navdata /ardrone/sonar_height /ardrone/front/camera_info /ground_truth/state /ground_truth/corners
-    /sim/collision /sim/tick /detector/landmarks /pnp/frame /pnp/.*/pose /ekf/odom /ekf/status /mission/state
-    /arena/markers" doc="what record:=true records (regular expressions)"/>
+    /sim/collision /detector/landmarks /pnp/frame /ekf/odom /ekf/status /mission/state /arena/markers"
+    doc="what record:=true records, by name (pnp/frame holds every method's estimate); /sim/tick is always recorded, last"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -96,7 +96,8 @@
   </group>
 
   <!-- The simulator starts stepping once the mission subscribes to sim/tick, which the mission
-       does when the pipeline's nodelets are ready, whatever order the manager loads them in. -->
+       does when the pipeline's nodelets are ready, whatever order the manager loads them in (and,
+       with record:=true, once the recorder does too). -->
   <group ns="simulator">
     <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
     <param name="camera_info_file" value="$(find imav_common)/config/ardrone_front.yaml"/>
@@ -113,16 +114,20 @@
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="command_latency_frames" value="$(arg command_latency_frames)"/>
+    <!-- The mission, and the recorder when there is one. -->
+    <param name="tick_subscribers" value="$(eval 2 if arg('record') else 1)"/>
   </group>
 
-  <!-- rosbag record takes the topics as regular expressions (-e), matched whole. With sim time it
-       subscribes only once /clock is past zero, i.e. once the simulator runs, so the simulator
-       does not wait for it (it would wait its whole startup_timeout_s for nothing): the bag starts
-       a few periods into the flight. It listens over TCP and never affects the flight. -->
+  <!-- rosbag record subscribes to topics given by name at once, before the sim clock runs (given
+       as regular expressions, -e, it would only look for them once /clock is past zero, seconds
+       into the flight). The simulator waits for it as its second listener on sim/tick (given
+       last, so its other subscriptions were made before), so the bag holds the flight from its
+       first period; a link that the master announces late can still start later (seen once: the
+       mission's state 7 s into the flight). It listens over TCP and never affects the flight. -->
   <group if="$(arg record)">
     <node if="$(arg record_images)" pkg="rosbag" type="record" name="record"
-          args="-e -O $(arg bag) $(arg record_topics) /ardrone/front/image_raw"/>
-    <node unless="$(arg record_images)" pkg="rosbag" type="record" name="record" args="-e -O $(arg bag) $(arg record_topics)"/>
+          args="-O $(arg bag) /ardrone/front/image_raw $(arg record_topics) /sim/tick"/>
+    <node unless="$(arg record_images)" pkg="rosbag" type="record" name="record" args="-O $(arg bag) $(arg record_topics) /sim/tick"/>
   </group>
 
   <include unless="$(arg headless)" file="$(find imav_launch)/rviz.launch"/>

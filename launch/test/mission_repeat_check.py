@@ -106,7 +106,7 @@ def _blank_run_dependent(msg):
 
 def first_bag_difference(runs):
     """The earliest stamp at which a compared topic holds different messages in the two bags
-    (each bag starts a few periods into its flight, so they are matched by stamp)."""
+    (a recorder's links may come up at different moments, so messages are matched by stamp)."""
     import rosbag
     from imav_analysis.names import default_names_header, parse_names
 
