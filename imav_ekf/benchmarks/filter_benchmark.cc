@@ -45,12 +45,12 @@ void BM_ImuPrediction(benchmark::State& state) {
   double t;
   const Estimate e = WarmFilter(&t).estimate();
   NominalState x = e.x;
-  Cov15 P = e.P;
+  ErrorCov P = e.P;
   const ImuNoise noise;
   ImuSample a = ImuAt(t);
   for (auto _ : state) {
     const ImuSample b = ImuAt(a.t + 0.005);
-    Propagate(x, P, a, b, noise, 9.81);
+    Propagate(x, P, a, b, noise, 0.005, 9.81);
     a = b;
     benchmark::DoNotOptimize(P.data());
   }
@@ -64,7 +64,7 @@ void BM_PoseUpdate(benchmark::State& state) {
   const PoseInput cfg;
   for (auto _ : state) {
     NominalState x = e.x;  // the same update every time (includes copying x and P, ~0.1 us)
-    Cov15 P = e.P;
+    ErrorCov P = e.P;
     benchmark::DoNotOptimize(UpdatePose(x, P, m, cfg));
     benchmark::DoNotOptimize(P.data());
   }

@@ -190,7 +190,7 @@ Ekf::Node Ekf::Step(const Node& from, const ImuSample& to) {
                              [](double stamp, const Stored& s) { return stamp < s.t; });
   for (; it != measurements_.end() && it->t <= to.t; ++it) {
     const ImuSample there = Interpolate(from.imu, to, it->t);
-    Propagate(n.x, n.P, at, there, params_.imu, params_.gravity);
+    Propagate(n.x, n.P, at, there, params_.imu, params_.velocity.bias_random_walk, params_.gravity);
     at = there;
     const UpdateOutcome out = Apply(*it, n.x, n.P);
     const int k = static_cast<int>(it->kind);
@@ -210,11 +210,11 @@ Ekf::Node Ekf::Step(const Node& from, const ImuSample& to) {
       n.stats.consecutive_pose_rejections = out.accepted ? 0 : n.stats.consecutive_pose_rejections + 1;
     }
   }
-  Propagate(n.x, n.P, at, to, params_.imu, params_.gravity);
+  Propagate(n.x, n.P, at, to, params_.imu, params_.velocity.bias_random_walk, params_.gravity);
   return n;
 }
 
-UpdateOutcome Ekf::Apply(const Stored& m, NominalState& x, Cov15& P) const {
+UpdateOutcome Ekf::Apply(const Stored& m, NominalState& x, ErrorCov& P) const {
   switch (m.kind) {
     case Input::kPose: return UpdatePose(x, P, m.pose, params_.pose);
     case Input::kAltitude: return UpdateAltitude(x, P, m.altitude, params_.altitude);
@@ -249,10 +249,12 @@ bool Ekf::TryInitialise(std::string* message) {
   if (have_kept_biases_) {
     n.x.bg = kept_biases_.bg;
     n.x.ba = kept_biases_.ba;
-    n.P.block<6, 6>(kBg, kBg) = kept_bias_cov_;
+    n.x.bv = kept_biases_.bv;
+    n.P.block<9, 9>(kBg, kBg) = kept_bias_cov_;
   } else {
     n.P.block<3, 3>(kBg, kBg).diagonal().setConstant(params_.init.gyro_bias_sigma * params_.init.gyro_bias_sigma);
     n.P.block<3, 3>(kBa, kBa).diagonal().setConstant(params_.init.accel_bias_sigma * params_.init.accel_bias_sigma);
+    n.P.block<3, 3>(kBv, kBv).diagonal().setConstant(params_.velocity.bias_sigma * params_.velocity.bias_sigma);
   }
   Eigen::Vector3d f;
   const bool at_rest = MeanForceAtRest(imu_, n.imu.t, params_.init, params_.gravity, &f);
@@ -322,10 +324,10 @@ void Ekf::CheckHealth() {
 
 void Ekf::GoLost(const std::string& why) {
   const Node& n = nodes_.back();
-  have_kept_biases_ = IsFinite(n.x) && n.P.block<6, 6>(kBg, kBg).allFinite();
+  have_kept_biases_ = IsFinite(n.x) && n.P.block<9, 9>(kBg, kBg).allFinite();
   if (have_kept_biases_) {
     kept_biases_ = n.x;
-    kept_bias_cov_ = n.P.block<6, 6>(kBg, kBg);
+    kept_bias_cov_ = n.P.block<9, 9>(kBg, kBg);
   }
   carried_stats_ = n.stats;
   carried_stats_.consecutive_pose_rejections = 0;

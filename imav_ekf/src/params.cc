@@ -54,6 +54,9 @@ std::string Validate(const FilterParams& p) {
   Require(e, std::isfinite(p.altitude.gate), "altitude_gate", p.altitude.gate, "finite");
   Require(e, Positive(p.velocity.sigma), "velocity_sigma", p.velocity.sigma, "> 0");
   Require(e, std::isfinite(p.velocity.gate), "velocity_gate", p.velocity.gate, "finite");
+  Require(e, NonNegative(p.velocity.bias_random_walk), "velocity_bias_random_walk", p.velocity.bias_random_walk,
+          ">= 0");
+  Require(e, NonNegative(p.velocity.bias_sigma), "init_velocity_bias_sigma", p.velocity.bias_sigma, ">= 0");
   Require(e, p.health.lost_after_pose_rejections > 0, "lost_after_pose_rejections",
           p.health.lost_after_pose_rejections, "> 0");
   Require(e, Positive(p.health.lost_position_sigma), "lost_position_sigma", p.health.lost_position_sigma, "> 0");

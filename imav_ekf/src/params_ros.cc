@@ -81,6 +81,8 @@ std::string ReadFilterParams(const ros::NodeHandle& pnh, FilterParams* p, std::v
   r.GetMask("velocity_mask", &p->velocity.mask);
   r.Get("velocity_sigma", &p->velocity.sigma);
   r.Get("velocity_gate", &p->velocity.gate);
+  r.Get("velocity_bias_random_walk", &p->velocity.bias_random_walk);
+  r.Get("init_velocity_bias_sigma", &p->velocity.bias_sigma);
   r.Get("lost_after_pose_rejections", &p->health.lost_after_pose_rejections);
   r.Get("lost_position_sigma", &p->health.lost_position_sigma);
   r.Get("time_jump_reset", &p->health.time_jump_reset);

@@ -15,8 +15,8 @@ ImuSample Interpolate(const ImuSample& a, const ImuSample& b, double t) {
   return out;
 }
 
-void Propagate(NominalState& x, Cov15& P, const ImuSample& a, const ImuSample& b, const ImuNoise& noise,
-               double gravity) {
+void Propagate(NominalState& x, ErrorCov& P, const ImuSample& a, const ImuSample& b, const ImuNoise& noise,
+               double velocity_bias_random_walk, double gravity) {
   const double dt = b.t - a.t;
   if (!(dt > 0.0)) return;
   const Eigen::Vector3d w = 0.5 * (a.gyro + b.gyro) - x.bg;
@@ -43,20 +43,20 @@ void Propagate(NominalState& x, Cov15& P, const ImuSample& a, const ImuSample& b
   const Eigen::Matrix3d F_pba = (0.5 * dt) * F_vba;
   const Eigen::Matrix3d F_thth = dq.toRotationMatrix().transpose();
 
-  Cov15 A;  // F P
-  A.block<3, 15>(kP, 0) = P.block<3, 15>(kP, 0) + dt * P.block<3, 15>(kV, 0) + F_pth * P.block<3, 15>(kTh, 0) +
-                          F_pba * P.block<3, 15>(kBa, 0);
-  A.block<3, 15>(kV, 0) = P.block<3, 15>(kV, 0) + F_vth * P.block<3, 15>(kTh, 0) + F_vba * P.block<3, 15>(kBa, 0);
-  A.block<3, 15>(kTh, 0) = F_thth * P.block<3, 15>(kTh, 0) - dt * P.block<3, 15>(kBg, 0);
-  A.block<6, 15>(kBg, 0) = P.block<6, 15>(kBg, 0);
+  ErrorCov A;  // F P
+  A.block<3, kErrorDim>(kP, 0) = P.block<3, kErrorDim>(kP, 0) + dt * P.block<3, kErrorDim>(kV, 0) + F_pth * P.block<3, kErrorDim>(kTh, 0) +
+                          F_pba * P.block<3, kErrorDim>(kBa, 0);
+  A.block<3, kErrorDim>(kV, 0) = P.block<3, kErrorDim>(kV, 0) + F_vth * P.block<3, kErrorDim>(kTh, 0) + F_vba * P.block<3, kErrorDim>(kBa, 0);
+  A.block<3, kErrorDim>(kTh, 0) = F_thth * P.block<3, kErrorDim>(kTh, 0) - dt * P.block<3, kErrorDim>(kBg, 0);
+  A.block<9, kErrorDim>(kBg, 0) = P.block<9, kErrorDim>(kBg, 0);  // the biases: random walks
 
   // P = A F^T
-  P.block<15, 3>(0, kP) = A.block<15, 3>(0, kP) + dt * A.block<15, 3>(0, kV) +
-                          A.block<15, 3>(0, kTh) * F_pth.transpose() + A.block<15, 3>(0, kBa) * F_pba.transpose();
-  P.block<15, 3>(0, kV) =
-      A.block<15, 3>(0, kV) + A.block<15, 3>(0, kTh) * F_vth.transpose() + A.block<15, 3>(0, kBa) * F_vba.transpose();
-  P.block<15, 3>(0, kTh) = A.block<15, 3>(0, kTh) * F_thth.transpose() - dt * A.block<15, 3>(0, kBg);
-  P.block<15, 6>(0, kBg) = A.block<15, 6>(0, kBg);
+  P.block<kErrorDim, 3>(0, kP) = A.block<kErrorDim, 3>(0, kP) + dt * A.block<kErrorDim, 3>(0, kV) +
+                          A.block<kErrorDim, 3>(0, kTh) * F_pth.transpose() + A.block<kErrorDim, 3>(0, kBa) * F_pba.transpose();
+  P.block<kErrorDim, 3>(0, kV) =
+      A.block<kErrorDim, 3>(0, kV) + A.block<kErrorDim, 3>(0, kTh) * F_vth.transpose() + A.block<kErrorDim, 3>(0, kBa) * F_vba.transpose();
+  P.block<kErrorDim, 3>(0, kTh) = A.block<kErrorDim, 3>(0, kTh) * F_thth.transpose() - dt * A.block<kErrorDim, 3>(0, kBg);
+  P.block<kErrorDim, 9>(0, kBg) = A.block<kErrorDim, 9>(0, kBg);
 
   // Process noise: white accelerometer noise integrated into v (and p), gyro noise into theta,
   // random walks into the biases.
@@ -64,6 +64,7 @@ void Propagate(NominalState& x, Cov15& P, const ImuSample& a, const ImuSample& b
   const double qg = noise.gyro_noise_density * noise.gyro_noise_density;
   const double qbg = noise.gyro_bias_random_walk * noise.gyro_bias_random_walk;
   const double qba = noise.accel_bias_random_walk * noise.accel_bias_random_walk;
+  const double qbv = velocity_bias_random_walk * velocity_bias_random_walk;
   for (int i = 0; i < 3; ++i) {
     P(kP + i, kP + i) += qa * dt * dt * dt / 3.0;
     P(kP + i, kV + i) += qa * dt * dt / 2.0;
@@ -72,6 +73,7 @@ void Propagate(NominalState& x, Cov15& P, const ImuSample& a, const ImuSample& b
     P(kTh + i, kTh + i) += qg * dt;
     P(kBg + i, kBg + i) += qbg * dt;
     P(kBa + i, kBa + i) += qba * dt;
+    P(kBv + i, kBv + i) += qbv * dt;
   }
   P = 0.5 * (P + P.transpose()).eval();
 }

@@ -10,7 +10,7 @@ namespace imav::ekf {
 namespace {
 
 template <int M>
-UpdateOutcome GatedUpdate(NominalState& x, Cov15& P, const Eigen::Matrix<double, M, 1>& r,
+UpdateOutcome GatedUpdate(NominalState& x, ErrorCov& P, const Eigen::Matrix<double, M, 1>& r,
                           const Eigen::Matrix<double, M, kErrorDim>& H, const Eigen::Matrix<double, M, M>& R,
                           double gate) {
   UpdateOutcome out;
@@ -38,7 +38,7 @@ UpdateOutcome GatedUpdate(NominalState& x, Cov15& P, const Eigen::Matrix<double,
 
 // Keeps the rows of an N-dimensional model that the mask selects (M of them) and updates with them.
 template <int N, int M>
-UpdateOutcome SelectAndUpdate(NominalState& x, Cov15& P, const Eigen::Matrix<double, N, 1>& r,
+UpdateOutcome SelectAndUpdate(NominalState& x, ErrorCov& P, const Eigen::Matrix<double, N, 1>& r,
                               const Eigen::Matrix<double, N, kErrorDim>& H, const Eigen::Matrix<double, N, N>& R,
                               const int* rows, double gate) {
   if constexpr (M > N) {
@@ -57,7 +57,7 @@ UpdateOutcome SelectAndUpdate(NominalState& x, Cov15& P, const Eigen::Matrix<dou
 }
 
 template <int N>
-UpdateOutcome MaskedUpdate(NominalState& x, Cov15& P, const Eigen::Matrix<double, N, 1>& r,
+UpdateOutcome MaskedUpdate(NominalState& x, ErrorCov& P, const Eigen::Matrix<double, N, 1>& r,
                            const Eigen::Matrix<double, N, kErrorDim>& H, const Eigen::Matrix<double, N, N>& R,
                            const std::array<bool, N>& mask, double gate) {
   int rows[N];
@@ -114,26 +114,27 @@ Linearised<3> VelocityModel(const NominalState& x, const VelocityMeasurement& m)
   const Eigen::Matrix3d Rt = x.q.toRotationMatrix().transpose();
   const Eigen::Vector3d v_body = Rt * x.v;
   Linearised<3> l;
-  l.r = m.v_body - v_body;
+  l.r = m.v_body - (v_body + x.bv);
   l.H.setZero();
   l.H.block<3, 3>(0, kV) = Rt;
   l.H.block<3, 3>(0, kTh) = Hat(v_body);  // (R Exp(dtheta))^T v = R^T v + [R^T v]x dtheta
+  l.H.block<3, 3>(0, kBv) = Eigen::Matrix3d::Identity();
   return l;
 }
 
-UpdateOutcome UpdatePose(NominalState& x, Cov15& P, const PoseMeasurement& m, const PoseInput& cfg) {
+UpdateOutcome UpdatePose(NominalState& x, ErrorCov& P, const PoseMeasurement& m, const PoseInput& cfg) {
   const Linearised<6> l = PoseModel(x, m);
   return MaskedUpdate<6>(x, P, l.r, l.H, PoseNoise(m, cfg), cfg.mask, cfg.gate);
 }
 
-UpdateOutcome UpdateAltitude(NominalState& x, Cov15& P, const AltitudeMeasurement& m, const AltitudeInput& cfg) {
+UpdateOutcome UpdateAltitude(NominalState& x, ErrorCov& P, const AltitudeMeasurement& m, const AltitudeInput& cfg) {
   if (x.q.toRotationMatrix()(2, 2) < std::cos(cfg.max_tilt)) return {};
   const Linearised<1> l = AltitudeModel(x, m);
   const Eigen::Matrix<double, 1, 1> Rn = Eigen::Matrix<double, 1, 1>::Constant(cfg.sigma * cfg.sigma);
   return GatedUpdate<1>(x, P, l.r, l.H, Rn, cfg.gate);
 }
 
-UpdateOutcome UpdateVelocity(NominalState& x, Cov15& P, const VelocityMeasurement& m, const VelocityInput& cfg) {
+UpdateOutcome UpdateVelocity(NominalState& x, ErrorCov& P, const VelocityMeasurement& m, const VelocityInput& cfg) {
   const Linearised<3> l = VelocityModel(x, m);
   const Eigen::Matrix3d Rn = Eigen::Matrix3d::Identity() * (cfg.sigma * cfg.sigma);
   return MaskedUpdate<3>(x, P, l.r, l.H, Rn, cfg.mask, cfg.gate);

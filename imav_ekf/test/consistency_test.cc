@@ -133,5 +133,51 @@ TEST(Consistency, BiasesConvergeToTheTruth) {
   }
 }
 
+// Dead-reckoning on a biased on-board velocity: poses for 14 s, then none for 6 s (as from the
+// window to the landing inside). With the bias a state, the horizontal position error at the end
+// lies within 3 sigma (and the bias within 3 sigma of the truth when the poses stop) in at least
+// 90 % of the axis-runs; a filter told the velocity is unbiased has the same error but a sigma
+// too small for it in most of them.
+TEST(Consistency, BiasedVelocityDeadReckoningStaysWithinItsSigma) {
+  test::SensorConfig cfg;
+  cfg.velocity_bias0 = Eigen::Vector3d(0.08, -0.06, 0.03);
+  cfg.velocity_bias_random_walk = 0.005;
+  cfg.velocity_bias_sigma = 0.1;
+  cfg.no_pose_from = 15.0;  // stamps start at 1 s
+  cfg.no_pose_to = 1e9;
+  FilterParams unbiased = test::MatchingParams(cfg);
+  unbiased.velocity.bias_random_walk = 0.0;
+  unbiased.velocity.bias_sigma = 0.0;
+  constexpr int kBiasRuns = 20;
+  int bias_inside = 0, end_inside = 0, unbiased_end_inside = 0;
+  for (int run_index = 0; run_index < kBiasRuns; ++run_index) {
+    const test::Run run = test::MakeRun(20.0, cfg, 2000 + run_index);
+    Ekf ekf(test::MatchingParams(cfg)), naive(unbiased);
+    test::Drive(ekf, run, [&](const test::Truth& truth, const Ekf& f) {
+      if (std::abs(truth.t - cfg.no_pose_from) > 1e-9) return;
+      const Estimate e = f.estimate();
+      for (int i = 0; i < 3; ++i) {
+        bias_inside += std::abs(e.x.bv(i) - truth.x.bv(i)) <= 3.0 * std::sqrt(e.P(kBv + i, kBv + i));
+      }
+    });
+    test::Drive(naive, run, [](const test::Truth&, const Ekf&) {});
+    ASSERT_EQ(ekf.state(), FilterState::kRunning);
+    ASSERT_EQ(naive.state(), FilterState::kRunning);
+    const test::Truth& truth = run.truth.back();
+    for (const Ekf* f : {&ekf, &naive}) {
+      const Estimate e = f->estimate();
+      int inside = 0;
+      for (int i = 0; i < 2; ++i) inside += std::abs(e.x.p(i) - truth.x.p(i)) <= 3.0 * std::sqrt(e.P(kP + i, kP + i));
+      (f == &ekf ? end_inside : unbiased_end_inside) += inside;
+    }
+  }
+  std::printf("velocity bias within 3 sigma at the last pose: %d of %d; position within 3 sigma after 6 s "
+              "without poses: %d of %d (%d of %d without the bias state)\n",
+              bias_inside, 3 * kBiasRuns, end_inside, 2 * kBiasRuns, unbiased_end_inside, 2 * kBiasRuns);
+  EXPECT_GE(bias_inside, 0.9 * 3 * kBiasRuns);
+  EXPECT_GE(end_inside, 0.9 * 2 * kBiasRuns);
+  EXPECT_LT(unbiased_end_inside, 0.5 * 2 * kBiasRuns);
+}
+
 }  // namespace
 }  // namespace imav::ekf

@@ -39,7 +39,7 @@ TEST(Conversions, OdometryCovarianceAndTwistFrames) {
   e.t = 4.0;
   e.x.q = ExpQ(Eigen::Vector3d(0, 0, M_PI / 2));
   e.x.v = Eigen::Vector3d(0.0, 1.0, 0.0);  // world +y = body +x after the yaw
-  e.P = Cov15::Identity() * 1e-6;
+  e.P = ErrorCov::Identity() * 1e-6;
   e.P(kTh, kTh) = 0.01;
   e.P(kV, kV) = 0.04;                      // world x = body -y
   const nav_msgs::Odometry o = ToOdometry(e, 1e-5);

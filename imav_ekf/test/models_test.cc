@@ -16,12 +16,13 @@ NominalState SomeState() {
   x.q = ExpQ(Eigen::Vector3d(0.15, -0.1, 0.8));
   x.bg = Eigen::Vector3d(0.01, -0.02, 0.005);
   x.ba = Eigen::Vector3d(0.1, 0.05, -0.08);
+  x.bv = Eigen::Vector3d(0.03, -0.01, 0.02);
   return x;
 }
 
 NominalState Perturbed(const NominalState& x, int i, double eps) {
   NominalState y = x;
-  Vec15 dx = Vec15::Zero();
+  ErrorVec dx = ErrorVec::Zero();
   dx(i) = eps;
   InjectError(y, dx);
   return y;
@@ -89,12 +90,12 @@ TEST(Propagation, NoiseFreeImuFollowsTheTrajectory) {
   const ImuNoise noise;
   const test::Truth start = test::TrajectoryAt(1.0);
   NominalState x = start.x;
-  Cov15 P = Cov15::Identity() * 1e-6;
+  ErrorCov P = ErrorCov::Identity() * 1e-6;
   ImuSample prev{start.t, start.omega_body, start.force_body};
   for (int k = 1; k <= 400; ++k) {
     const test::Truth s = test::TrajectoryAt(1.0 + k * 0.005);
     const ImuSample cur{s.t, s.omega_body, s.force_body};
-    Propagate(x, P, prev, cur, noise, 9.81);
+    Propagate(x, P, prev, cur, noise, 0.0, 9.81);
     prev = cur;
   }
   const test::Truth end = test::TrajectoryAt(3.0);
@@ -114,23 +115,25 @@ TEST(Propagation, CovarianceTransitionMatchesPerturbedNominals) {
   NominalState x0 = s0.x;
   x0.bg = Eigen::Vector3d(0.01, -0.02, 0.03);
   x0.ba = Eigen::Vector3d(0.1, -0.2, 0.05);
+  x0.bv = Eigen::Vector3d(0.02, 0.01, -0.03);
   NominalState ref = x0;
-  Cov15 unused = Cov15::Zero();
-  Propagate(ref, unused, a, b, negligible, 9.81);
+  ErrorCov unused = ErrorCov::Zero();
+  Propagate(ref, unused, a, b, negligible, 0.0, 9.81);
   const double eps = 1e-6;
   for (int i = 0; i < kErrorDim; ++i) {
     NominalState y = Perturbed(x0, i, eps);
-    Cov15 P = Cov15::Zero();
+    ErrorCov P = ErrorCov::Zero();
     P(i, i) = eps * eps;
-    Propagate(y, P, a, b, negligible, 9.81);
-    Vec15 d;
+    Propagate(y, P, a, b, negligible, 0.0, 9.81);
+    ErrorVec d;
     d.segment<3>(kP) = y.p - ref.p;
     d.segment<3>(kV) = y.v - ref.v;
     d.segment<3>(kTh) = LogQ(ref.q.conjugate() * y.q);
     d.segment<3>(kBg) = y.bg - ref.bg;
     d.segment<3>(kBa) = y.ba - ref.ba;
+    d.segment<3>(kBv) = y.bv - ref.bv;
     // First-order transition: agreement to a few percent of the propagated error (dt = 10 ms).
-    const Cov15 expected = d * d.transpose();
+    const ErrorCov expected = d * d.transpose();
     EXPECT_LT((P - expected).norm(), 0.03 * expected.norm() + 1e-20) << "error-state " << i;
   }
 }

@@ -62,13 +62,15 @@ Run MakeRun(double duration, const SensorConfig& cfg, unsigned seed) {
   const ImuNoise& noise = defaults.imu;
   const double dt = 1.0 / cfg.imu_rate;
   Run run;
-  Eigen::Vector3d bg = cfg.gyro_bias0, ba = cfg.accel_bias0;
+  Eigen::Vector3d bg = cfg.gyro_bias0, ba = cfg.accel_bias0, bv = cfg.velocity_bias0;
+  std::mt19937_64 bias_rng(seed ^ 0x5bd1e995u);
   const int n_imu = static_cast<int>(std::round(duration * cfg.imu_rate));
   const double t0 = 1.0;  // stamps start away from zero, as sim time does after a first tick
   for (int k = 0; k <= n_imu; ++k) {
     Truth truth = TrajectoryAt(t0 + k * dt);
     truth.x.bg = bg;
     truth.x.ba = ba;
+    truth.x.bv = bv;
     Event e;
     e.arrival = truth.t;
     e.kind = Event::kImu;
@@ -79,6 +81,7 @@ Run MakeRun(double duration, const SensorConfig& cfg, unsigned seed) {
     run.truth.push_back(truth);
     bg += Gaussian3(rng, noise.gyro_bias_random_walk * std::sqrt(dt));
     ba += Gaussian3(rng, noise.accel_bias_random_walk * std::sqrt(dt));
+    if (cfg.velocity_bias_random_walk > 0.0) bv += Gaussian3(bias_rng, cfg.velocity_bias_random_walk * std::sqrt(dt));
   }
   const double t_end = t0 + n_imu * dt;
   std::uniform_real_distribution<double> delay(cfg.pose_delay_min, cfg.pose_delay_max);
@@ -115,7 +118,8 @@ Run MakeRun(double duration, const SensorConfig& cfg, unsigned seed) {
     e.kind = Event::kVelocity;
     e.arrival = t + cfg.velocity_delay;
     e.velocity.t = t;
-    e.velocity.v_body = truth.x.q.conjugate() * truth.x.v + Gaussian3(rng, cfg.velocity_sigma);
+    const size_t k = std::min(run.truth.size() - 1, static_cast<size_t>(std::lround((t - t0) * cfg.imu_rate)));
+    e.velocity.v_body = truth.x.q.conjugate() * truth.x.v + run.truth[k].x.bv + Gaussian3(rng, cfg.velocity_sigma);
     run.events.push_back(e);
   }
   std::stable_sort(run.events.begin(), run.events.end(), [](const Event& a, const Event& b) {
@@ -149,6 +153,8 @@ FilterParams MatchingParams(const SensorConfig& cfg) {
   p.altitude.sigma = cfg.altitude_sigma;
   p.velocity.enabled = cfg.velocity_rate > 0.0;
   p.velocity.sigma = cfg.velocity_sigma;
+  p.velocity.bias_random_walk = cfg.velocity_bias_random_walk;
+  p.velocity.bias_sigma = cfg.velocity_bias_sigma;
   return p;
 }
 

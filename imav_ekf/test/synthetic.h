@@ -35,6 +35,11 @@ struct SensorConfig {
   double velocity_rate = 15.0;   // 0 disables
   double velocity_delay = 0.075;
   double velocity_sigma = 0.1;
+  // The velocity's bias: a random walk from velocity_bias0 (its own random stream, so that runs
+  // without one draw as before); the filter is told velocity_bias_sigma as its prior.
+  Eigen::Vector3d velocity_bias0 = Eigen::Vector3d::Zero();
+  double velocity_bias_random_walk = 0.0;  // m/s/sqrt(s)
+  double velocity_bias_sigma = 0.02;       // m/s
   Eigen::Vector3d gyro_bias0 = Eigen::Vector3d(0.004, -0.003, 0.002);
   Eigen::Vector3d accel_bias0 = Eigen::Vector3d(0.05, -0.04, 0.06);
   double no_pose_from = -1.0;    // poses stamped in [no_pose_from, no_pose_to) are not seen

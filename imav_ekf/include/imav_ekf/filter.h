@@ -78,7 +78,7 @@ struct FilterCounters {
 struct Estimate {
   double t = 0.0;
   NominalState x;
-  Cov15 P = Cov15::Zero();
+  ErrorCov P = ErrorCov::Zero();
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // body, bias-corrected, rad/s
 };
 
@@ -103,7 +103,7 @@ class Ekf {
   struct Node {
     ImuSample imu;
     NominalState x;
-    Cov15 P;
+    ErrorCov P;
     UpdateStats stats;
   };
   struct Stored {
@@ -118,7 +118,7 @@ class Ekf {
 
   InputReport AddMeasurement(Stored m);
   Node Step(const Node& from, const ImuSample& to);
-  UpdateOutcome Apply(const Stored& m, NominalState& x, Cov15& P) const;
+  UpdateOutcome Apply(const Stored& m, NominalState& x, ErrorCov& P) const;
   void Replay(size_t from_index);
   bool TryInitialise(std::string* message);
   void Trim();
@@ -135,9 +135,9 @@ class Ekf {
   std::vector<Stored> measurements_;   // sorted by (t, kind, key)
   FilterCounters counters_;            // counts outside the nodes
   UpdateStats carried_stats_;          // the statistics across a LOST re-initialisation
-  bool have_kept_biases_ = false;      // after LOST: biases and their covariance survive
+  bool have_kept_biases_ = false;      // after LOST: biases (gyro, accelerometer, velocity) and their covariance survive
   NominalState kept_biases_;
-  Eigen::Matrix<double, 6, 6> kept_bias_cov_ = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 9, 9> kept_bias_cov_ = Eigen::Matrix<double, 9, 9>::Zero();
 };
 
 }  // namespace imav::ekf

@@ -47,7 +47,11 @@ struct AltitudeInput {
 struct VelocityInput {
   bool enabled = true;
   std::array<bool, 3> mask{{true, true, true}};  // body x y z
-  double sigma = 0.1;  // m/s per axis
+  double sigma = 0.1;  // m/s per axis, white
+  // Its bias (a state of the filter): a random walk from zero, as the simulator's
+  // navdata_velocity_bias_random_walk; init sigma covers what it may hold at a re-initialisation.
+  double bias_random_walk = 0.005;  // m/s/sqrt(s)
+  double bias_sigma = 0.02;         // m/s
   double gate = 0.0;
 };
 

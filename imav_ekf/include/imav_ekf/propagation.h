@@ -17,7 +17,8 @@
 namespace imav::ekf {
 
 // Moves x and P from a.t to b.t (no-op when b.t <= a.t).
-void Propagate(NominalState& x, Cov15& P, const ImuSample& a, const ImuSample& b, const ImuNoise& noise,
+void Propagate(NominalState& x, ErrorCov& P, const ImuSample& a, const ImuSample& b, const ImuNoise& noise,
+               double velocity_bias_random_walk,
                double gravity);
 
 // The IMU reading at time t, linear between a and b (clamped to them).

@@ -1,9 +1,10 @@
-// The filter's nominal state, its 15-dimensional error state and an IMU sample.
+// The filter's nominal state, its 18-dimensional error state and an IMU sample.
 //
 // Frames: world is ENU (z up, gravity (0, 0, -g)); body is base_link (x forward, y left, z up).
 // q is the Hamilton quaternion of body-to-world: x_world = q * x_body.
 // Error state (order of the covariance): dp (world, m), dv (world, m/s), dtheta (body, rad: the true
-// attitude is q * Exp(dtheta)), dbg (rad/s), dba (m/s^2).
+// attitude is q * Exp(dtheta)), dbg (rad/s), dba (m/s^2), dbv (the on-board velocity's bias, body,
+// m/s: navdata's velocity drifts slowly, and dead-reckoning on it is only honest with it).
 #pragma once
 
 #include <Eigen/Core>
@@ -11,15 +12,16 @@
 
 namespace imav::ekf {
 
-constexpr int kErrorDim = 15;
+constexpr int kErrorDim = 18;
 constexpr int kP = 0;   // position
 constexpr int kV = 3;   // velocity
 constexpr int kTh = 6;  // attitude error
 constexpr int kBg = 9;  // gyro bias
 constexpr int kBa = 12; // accelerometer bias
+constexpr int kBv = 15; // on-board (navdata) velocity bias
 
-using Cov15 = Eigen::Matrix<double, kErrorDim, kErrorDim>;
-using Vec15 = Eigen::Matrix<double, kErrorDim, 1>;
+using ErrorCov = Eigen::Matrix<double, kErrorDim, kErrorDim>;
+using ErrorVec = Eigen::Matrix<double, kErrorDim, 1>;
 
 struct NominalState {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();   // base_link origin in world, m
@@ -27,6 +29,7 @@ struct NominalState {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  // body-to-world
   Eigen::Vector3d bg = Eigen::Vector3d::Zero();  // gyro bias, rad/s (measured = true + bias)
   Eigen::Vector3d ba = Eigen::Vector3d::Zero();  // accelerometer bias, m/s^2
+  Eigen::Vector3d bv = Eigen::Vector3d::Zero();  // navdata velocity bias, body, m/s (measured = true + bias)
 };
 
 // One IMU reading: body angular velocity and specific force (what an accelerometer measures:
@@ -38,11 +41,11 @@ struct ImuSample {
 };
 
 // Adds an error-state correction to the nominal state (p, v, biases additive; attitude on the right).
-void InjectError(NominalState& x, const Vec15& dx);
+void InjectError(NominalState& x, const ErrorVec& dx);
 
 bool IsFinite(const NominalState& x);
 
 // Largest one-sigma position uncertainty (square root of the largest eigenvalue of P_pp), m.
-double PositionSigmaMax(const Cov15& P);
+double PositionSigmaMax(const ErrorCov& P);
 
 }  // namespace imav::ekf

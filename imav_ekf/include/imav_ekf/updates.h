@@ -37,9 +37,9 @@ Linearised<6> PoseModel(const NominalState& x, const PoseMeasurement& m);
 Linearised<1> AltitudeModel(const NominalState& x, const AltitudeMeasurement& m);
 Linearised<3> VelocityModel(const NominalState& x, const VelocityMeasurement& m);
 
-UpdateOutcome UpdatePose(NominalState& x, Cov15& P, const PoseMeasurement& m, const PoseInput& cfg);
-UpdateOutcome UpdateAltitude(NominalState& x, Cov15& P, const AltitudeMeasurement& m, const AltitudeInput& cfg);
-UpdateOutcome UpdateVelocity(NominalState& x, Cov15& P, const VelocityMeasurement& m, const VelocityInput& cfg);
+UpdateOutcome UpdatePose(NominalState& x, ErrorCov& P, const PoseMeasurement& m, const PoseInput& cfg);
+UpdateOutcome UpdateAltitude(NominalState& x, ErrorCov& P, const AltitudeMeasurement& m, const AltitudeInput& cfg);
+UpdateOutcome UpdateVelocity(NominalState& x, ErrorCov& P, const VelocityMeasurement& m, const VelocityInput& cfg);
 
 // The pose's measurement covariance after the floors (ROS order, world axes).
 Matrix6d PoseNoise(const PoseMeasurement& m, const PoseInput& cfg);
