@@ -43,20 +43,21 @@ void Propagate(NominalState& x, ErrorCov& P, const ImuSample& a, const ImuSample
   const Eigen::Matrix3d F_pba = (0.5 * dt) * F_vba;
   const Eigen::Matrix3d F_thth = dq.toRotationMatrix().transpose();
 
+  constexpr int N = kErrorDim;
   ErrorCov A;  // F P
-  A.block<3, kErrorDim>(kP, 0) = P.block<3, kErrorDim>(kP, 0) + dt * P.block<3, kErrorDim>(kV, 0) + F_pth * P.block<3, kErrorDim>(kTh, 0) +
-                          F_pba * P.block<3, kErrorDim>(kBa, 0);
-  A.block<3, kErrorDim>(kV, 0) = P.block<3, kErrorDim>(kV, 0) + F_vth * P.block<3, kErrorDim>(kTh, 0) + F_vba * P.block<3, kErrorDim>(kBa, 0);
-  A.block<3, kErrorDim>(kTh, 0) = F_thth * P.block<3, kErrorDim>(kTh, 0) - dt * P.block<3, kErrorDim>(kBg, 0);
-  A.block<9, kErrorDim>(kBg, 0) = P.block<9, kErrorDim>(kBg, 0);  // the biases: random walks
+  A.block<3, N>(kP, 0) = P.block<3, N>(kP, 0) + dt * P.block<3, N>(kV, 0) + F_pth * P.block<3, N>(kTh, 0) +
+                         F_pba * P.block<3, N>(kBa, 0);
+  A.block<3, N>(kV, 0) = P.block<3, N>(kV, 0) + F_vth * P.block<3, N>(kTh, 0) + F_vba * P.block<3, N>(kBa, 0);
+  A.block<3, N>(kTh, 0) = F_thth * P.block<3, N>(kTh, 0) - dt * P.block<3, N>(kBg, 0);
+  A.block<9, N>(kBg, 0) = P.block<9, N>(kBg, 0);  // the three biases: random walks
 
   // P = A F^T
-  P.block<kErrorDim, 3>(0, kP) = A.block<kErrorDim, 3>(0, kP) + dt * A.block<kErrorDim, 3>(0, kV) +
-                          A.block<kErrorDim, 3>(0, kTh) * F_pth.transpose() + A.block<kErrorDim, 3>(0, kBa) * F_pba.transpose();
-  P.block<kErrorDim, 3>(0, kV) =
-      A.block<kErrorDim, 3>(0, kV) + A.block<kErrorDim, 3>(0, kTh) * F_vth.transpose() + A.block<kErrorDim, 3>(0, kBa) * F_vba.transpose();
-  P.block<kErrorDim, 3>(0, kTh) = A.block<kErrorDim, 3>(0, kTh) * F_thth.transpose() - dt * A.block<kErrorDim, 3>(0, kBg);
-  P.block<kErrorDim, 9>(0, kBg) = A.block<kErrorDim, 9>(0, kBg);
+  P.block<N, 3>(0, kP) = A.block<N, 3>(0, kP) + dt * A.block<N, 3>(0, kV) + A.block<N, 3>(0, kTh) * F_pth.transpose() +
+                         A.block<N, 3>(0, kBa) * F_pba.transpose();
+  P.block<N, 3>(0, kV) =
+      A.block<N, 3>(0, kV) + A.block<N, 3>(0, kTh) * F_vth.transpose() + A.block<N, 3>(0, kBa) * F_vba.transpose();
+  P.block<N, 3>(0, kTh) = A.block<N, 3>(0, kTh) * F_thth.transpose() - dt * A.block<N, 3>(0, kBg);
+  P.block<N, 9>(0, kBg) = A.block<N, 9>(0, kBg);
 
   // Process noise: white accelerometer noise integrated into v (and p), gyro noise into theta,
   // random walks into the biases.

@@ -135,7 +135,7 @@ class Ekf {
   std::vector<Stored> measurements_;   // sorted by (t, kind, key)
   FilterCounters counters_;            // counts outside the nodes
   UpdateStats carried_stats_;          // the statistics across a LOST re-initialisation
-  bool have_kept_biases_ = false;      // after LOST: biases (gyro, accelerometer, velocity) and their covariance survive
+  bool have_kept_biases_ = false;      // after LOST: the three biases and their covariance survive
   NominalState kept_biases_;
   Eigen::Matrix<double, 9, 9> kept_bias_cov_ = Eigen::Matrix<double, 9, 9>::Zero();
 };
