@@ -140,8 +140,9 @@ def first_bag_difference(runs):
 
 
 def divergence(first, second, runs):
-    """Where two flights' results part: the first differing decision, and the warnings only one
-    run logged, so that a failure in CI says what happened without its logs."""
+    """Where two flights part: the first differing decision, the warnings only one run logged,
+    the result fields that differ and the first differing message in their bags, so that a failure
+    in CI says what happened without its logs."""
     lines = []
     for i, (a, b) in enumerate(itertools.zip_longest(first["decisions"], second["decisions"])):
         if a != b:
