@@ -54,7 +54,7 @@ void BM_RenderFrameWithNoise(benchmark::State& state) { RenderFrame(state, 2.0, 
 void BM_RenderFrameNearFacade(benchmark::State& state) { RenderFrame(state, 2.0, NearFacadeView()); }
 
 // The remap of a frame with noise sigma state.range(0) grey levels by RemapPath state.range(1)
-// (3 = kAvx512, 2 = kAvx2, 1 = kSsse3, 0 = kScalar; -1 = the one Apply picks on this CPU).
+// (2 = kAvx2, 1 = kSsse3, 0 = kScalar; -1 = the one Apply picks on this CPU).
 void BM_DistortionRemap(benchmark::State& state) {
   imav::sim::DistortionMap map;
   std::string error;
@@ -83,7 +83,7 @@ BENCHMARK(BM_RenderFrameNoNoise)->Unit(benchmark::kMillisecond)->Repetitions(5)-
 BENCHMARK(BM_RenderFrameWithNoise)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_RenderFrameNearFacade)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_DistortionRemap)
-    ->ArgsProduct({{0, 2}, {-1, 0, 1, 2, 3}})
+    ->ArgsProduct({{0, 2}, {-1, 0, 1, 2}})
     ->ArgNames({"sigma", "path"})
     ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 

@@ -117,7 +117,7 @@ TEST_F(DistortionMapTest, EveryRemapPathGivesTheScalarPathsBytes) {
         std::vector<uint8_t> reference(bytes + 1, 0xA5);
         map->Apply(pinhole.data(), sigma > 0 ? &noise : nullptr, seed, reference.data(), RemapPath::kScalar);
         EXPECT_EQ(reference.back(), 0xA5);
-        for (RemapPath path : {RemapPath::kSsse3, RemapPath::kAvx2, RemapPath::kAvx512}) {
+        for (RemapPath path : {RemapPath::kSsse3, RemapPath::kAvx2}) {
           if (!DistortionMap::Supported(path)) continue;
           std::vector<uint8_t> out(bytes + 1, 0xA5);
           map->Apply(pinhole.data(), sigma > 0 ? &noise : nullptr, seed, out.data(), path);
@@ -152,61 +152,85 @@ TEST_F(DistortionMapTest, NoiseIsIndependentBetweenChannelsAndPixels) {
     }
     EXPECT_NEAR(sum / n, 0.0, 5 * std::sqrt(variance / n)) << c;
     EXPECT_NEAR(sum2 / n, variance, 5 * variance * std::sqrt(2.0 / n)) << c;
-    // Correlations of independent samples: zero within 5 standard errors of 1/sqrt(n).
-    EXPECT_NEAR(next / n / variance, 0.0, 5 / std::sqrt(n)) << c;
+    // Correlations of independent samples: zero within 5 standard errors of 1/sqrt(n), the next
+    // pixel's also within 5 of the pool's own lag-one correlation (SensorNoise), the other
+    // channel's made zero in the pool.
+    EXPECT_NEAR(next / n / variance, 0.0, 5 / std::sqrt(n) + 5 / std::sqrt(double(SensorNoise::kPoolPixels))) << c;
     EXPECT_NEAR(other / n / variance, 0.0, 5 / std::sqrt(n)) << c;
   }
 }
 
+// The samples of many runs: Gaussian with the requested sigma, channels and neighbours uncorrelated.
 TEST(SensorNoiseTest, SeededGaussianWithTheRequestedSigma) {
   const SensorNoise noise(3.0);
-  SensorNoise::Stream stream = noise.Start(42);
-  const int n = 300000;
+  const size_t runs = 5000;  // 320000 pixels, about a frame and a half
   double sum = 0, sum2 = 0, sum4 = 0;
-  std::vector<int32_t> first;
   // Fractions beyond 1, 2 and 3 sigma, and the lag-one products of each channel and between channels.
   const double thresholds[3] = {1.0, 2.0, 3.0};
   double beyond[3] = {0, 0, 0}, lag = 0, across = 0;
   double previous[3] = {0, 0, 0};
-  for (int i = 0; i < n; ++i) {
-    int32_t s[4];
-    stream.NextTriple(s);
-    double g[3];
-    for (int c = 0; c < 3; ++c) {
-      g[c] = std::ldexp(s[c], -SensorNoise::kFracBits) / 3.0;  // in sigmas
-      sum += g[c], sum2 += g[c] * g[c], sum4 += g[c] * g[c] * g[c] * g[c];
-      for (int k = 0; k < 3; ++k) beyond[k] += std::abs(g[c]) > thresholds[k];
-      if (first.size() < 30) first.push_back(s[c]);
-      lag += g[c] * previous[c];
+  for (size_t r = 0; r < runs; ++r) {
+    const int32_t* run = noise.Run(42, r);
+    for (size_t k = 0; k < SensorNoise::kRunPixels; ++k) {
+      EXPECT_EQ(run[4 * k + 3], 0);
+      double g[3];
+      for (int c = 0; c < 3; ++c) {
+        g[c] = std::ldexp(run[4 * k + c], -SensorNoise::kFracBits) / 3.0;  // in sigmas
+        sum += g[c], sum2 += g[c] * g[c], sum4 += g[c] * g[c] * g[c] * g[c];
+        for (int t = 0; t < 3; ++t) beyond[t] += std::abs(g[c]) > thresholds[t];
+        lag += g[c] * previous[c];
+      }
+      across += g[0] * g[1] + g[1] * g[2];
+      std::copy(g, g + 3, previous);
     }
-    across += g[0] * g[1] + g[1] * g[2];
-    std::copy(g, g + 3, previous);
   }
-  const double count = 3.0 * n, var = sum2 / count, kurtosis = sum4 / count / (var * var);
-  EXPECT_NEAR(sum / count, 0.0, 5 / std::sqrt(count));
-  EXPECT_NEAR(var, 1.0, 5 * std::sqrt(2.0 / count));
-  // A Gaussian's kurtosis is 3 (a uniform's 1.8); the 3.7-sigma tail cut lowers it a little.
-  EXPECT_NEAR(kurtosis, 3.0, 0.1);
-  // Two-sided Gaussian tail fractions, within 5 standard errors of sampling plus 3 of the table's
-  // 1/4096 probability levels (where a threshold falls between levels, and the variance scaling).
-  for (int k = 0; k < 3; ++k) {
-    const double expected = std::erfc(thresholds[k] / std::sqrt(2.0));
-    EXPECT_NEAR(beyond[k] / count, expected, 5 * std::sqrt(expected * (1 - expected) / count) + 3.0 / 4096)
-        << thresholds[k];
+  const double pixels = double(runs * SensorNoise::kRunPixels), count = 3.0 * pixels;
+  const double var = sum2 / count, kurtosis = sum4 / count / (var * var);
+  // Sampling error: of the pool (3 * kPoolPixels draws) and of the reading (count samples).
+  auto error = [&](double per_sample) {
+    return 5 * (std::sqrt(per_sample / count) + std::sqrt(per_sample / (3.0 * SensorNoise::kPoolPixels)));
+  };
+  EXPECT_NEAR(sum / count, 0.0, error(1.0));
+  EXPECT_NEAR(var, 1.0, error(2.0));
+  EXPECT_NEAR(kurtosis, 3.0, error(24.0));  // a Gaussian's kurtosis is 3 (a uniform's 1.8), of variance 24 / n
+  for (int t = 0; t < 3; ++t) {
+    const double expected = std::erfc(thresholds[t] / std::sqrt(2.0));
+    EXPECT_NEAR(beyond[t] / count, expected, error(expected * (1 - expected))) << thresholds[t];
   }
-  EXPECT_NEAR(lag / count, 0.0, 5 / std::sqrt(count));
-  EXPECT_NEAR(across / (2.0 * n), 0.0, 5 / std::sqrt(2.0 * n));
-  SensorNoise::Stream again = noise.Start(42);
-  for (size_t i = 0; i < first.size(); i += 3) {
-    int32_t s[4];
-    again.NextTriple(s);
-    EXPECT_EQ(s[0], first[i]);
+  EXPECT_NEAR(lag / count, 0.0, error(1.0));
+  EXPECT_NEAR(across / (2.0 * pixels), 0.0, error(1.0));
+}
+
+// Runs start where their seed sends them, the same every time, evenly over the pool, and two pixels
+// of a frame read the same pool sample as often as drawing with replacement would make them.
+TEST(SensorNoiseTest, RunsAreSeededAndSpreadOverThePool) {
+  const SensorNoise noise(2.0);
+  EXPECT_EQ(noise.Run(7, 3), noise.Run(7, 3));
+  EXPECT_NE(noise.Run(7, 3), noise.Run(8, 3));
+  EXPECT_NE(noise.Run(7, 3), noise.Run(7, 4));
+  // Sixteen bins of the pool: counts of 160000 runs' offsets within 5 sigma of even.
+  constexpr int kBins = 16;
+  const int runs = 160000;
+  std::vector<int> bins(kBins, 0);
+  for (int r = 0; r < runs; ++r) ++bins[SensorNoise::Offset(99, r) * kBins / SensorNoise::kPoolPixels];
+  const double expected = double(runs) / kBins;
+  for (int b = 0; b < kBins; ++b) EXPECT_NEAR(bins[b], expected, 5 * std::sqrt(expected)) << b;
+  // A frame's 3600 runs: the pairs of pixels that read the same pool sample number
+  // N^2 / 2 / kPoolPixels less those within a run (which never do). Two runs share
+  // X = max(0, kRunPixels - |offset difference|) pixels, of variance about
+  // (kRunPixels^2 + 2 sum j^2 for j < kRunPixels) / kPoolPixels, the run pairs independently.
+  const double runs_per_frame = 3600, per_run = double(SensorNoise::kRunPixels), pool = double(SensorNoise::kPoolPixels);
+  std::vector<int> uses(SensorNoise::kPoolPixels, 0);
+  for (int r = 0; r < runs_per_frame; ++r) {
+    for (size_t k = 0; k < SensorNoise::kRunPixels; ++k) ++uses[(SensorNoise::Offset(5, r) + k) % SensorNoise::kPoolPixels];
   }
-  // Counter-based: draw 5 of a stream is the first draw of the stream started 4 steps on.
-  SensorNoise::Stream skipped = noise.Start(42 + 4 * SensorNoise::kIncrement);
-  int32_t s[4];
-  skipped.NextTriple(s);
-  EXPECT_EQ(s[0], first[3 * 4]);
+  double shared = 0;
+  for (const int u : uses) shared += double(u) * (u - 1) / 2;
+  const double n = runs_per_frame * per_run;
+  const double expected_shared = (n * n - runs_per_frame * per_run * per_run) / 2 / pool;
+  const double x2 = (per_run * per_run + 2 * (per_run - 1) * per_run * (2 * per_run - 1) / 6) / pool;
+  const double run_pairs = runs_per_frame * (runs_per_frame - 1) / 2;
+  EXPECT_NEAR(shared, expected_shared, 5 * std::sqrt(run_pairs * x2));
 }
 
 }  // namespace

@@ -117,20 +117,21 @@ Eigen::Vector2d DistortionMap::Source(int u, int v) const {
 namespace {
 
 static_assert(2 * DistortionMap::kWeightBits == SensorNoise::kFracBits, "sample and noise fixed points differ");
-static_assert(3 * SensorNoise::kTableBits <= 64, "a pixel's three noise slices come from one 64-bit draw");
 constexpr int32_t kHalf = 1 << (SensorNoise::kFracBits - 1);
 
 // Output pixels [begin, end): the two texels of the source row pair blended vertically, then
 // horizontally, plus the noise, rounded and clamped. The reference every other path matches.
 template <bool kNoise>
 void RemapScalar(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t begin,
-                 size_t end, SensorNoise::Stream* stream, uint8_t* rgb) {
-  int32_t n[4] = {0, 0, 0, 0};
+                 size_t end, const SensorNoise* noise, uint64_t seed, uint8_t* rgb) {
+  constexpr int32_t kSilent[4] = {0, 0, 0, 0};
+  const int32_t* run = kSilent;
   for (size_t i = begin; i < end; ++i) {
     const DistortionMapTap t = taps[i];
     const uint8_t* a = pinhole_rgba + t.offset;
     const uint8_t* b = a + row_below;
-    if (kNoise) stream->NextTriple(n);
+    if (kNoise && (i == begin || i % SensorNoise::kRunPixels == 0)) run = noise->Run(seed, i / SensorNoise::kRunPixels);
+    const int32_t* n = kNoise ? run + 4 * (i % SensorNoise::kRunPixels) : kSilent;
     for (int c = 0; c < 3; ++c) {
       const int32_t left = a[c] * t.vertical[0] + b[c] * t.vertical[1];
       const int32_t right = a[4 + c] * t.vertical[0] + b[4 + c] * t.vertical[1];
@@ -141,18 +142,13 @@ void RemapScalar(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const Distort
   }
 }
 
-// The noise stream from pixel `begin` on (splitmix64 is counter-based), for the SIMD paths' tails.
-SensorNoise::Stream StreamAt(const SensorNoise* noise, uint64_t seed, size_t begin) {
-  return noise ? noise->Start(seed + begin * SensorNoise::kIncrement) : SensorNoise::Stream::Silent();
-}
-
 #ifdef __SSSE3__
 // The same arithmetic two pixels at a time: each pixel's upper and lower texel pairs interleaved
 // byte by byte for pmaddubsw (vertical), regrouped per channel for pmaddwd (horizontal), packed
 // with saturation (the clamp).
 template <bool kNoise>
 void RemapSsse3(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const DistortionMapTap* taps, size_t count,
-                SensorNoise::Stream stream, uint8_t* rgb) {
+                const SensorNoise* noise, uint64_t seed, uint8_t* rgb) {
   const __m128i half = _mm_set1_epi32(kHalf);
   const __m128i by_channel = _mm_setr_epi8(0, 1, 8, 9, 2, 3, 10, 11, 4, 5, 12, 13, 6, 7, 14, 15);
   const __m128i drop_alpha = _mm_setr_epi8(0, 1, 2, 4, 5, 6, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1);
@@ -167,7 +163,7 @@ void RemapSsse3(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const Distorti
     std::memcpy(&weights, h, 4);
     return _mm_madd_epi16(_mm_shuffle_epi8(vertical, by_channel), _mm_set1_epi32(weights));
   };
-  int32_t n[4] = {0, 0, 0, 0};
+  const int32_t* run = nullptr;
   size_t i = 0;
   // Stores write 8 bytes for 6: stop one pair early so the last ones stay inside the image.
   for (; i + 3 < count; i += 2) {
@@ -180,38 +176,23 @@ void RemapSsse3(const uint8_t* pinhole_rgba, ptrdiff_t row_below, const Distorti
     std::memcpy(&vj, tj.vertical, 2);
     __m128i si = horizontal(_mm_maddubs_epi16(_mm_unpacklo_epi8(upper, lower), _mm_set1_epi16(vi)), ti);
     __m128i sj = horizontal(_mm_maddubs_epi16(_mm_unpackhi_epi8(upper, lower), _mm_set1_epi16(vj)), tj);
-    if (kNoise) {
-      stream.NextTriple(n);
-      si = _mm_add_epi32(si, _mm_setr_epi32(n[0], n[1], n[2], 0));  // from registers, not memory
-      stream.NextTriple(n);
-      sj = _mm_add_epi32(sj, _mm_setr_epi32(n[0], n[1], n[2], 0));
+    if (kNoise) {  // a pair never straddles two runs
+      if (i % SensorNoise::kRunPixels == 0) run = noise->Run(seed, i / SensorNoise::kRunPixels);
+      const int32_t* n = run + 4 * (i % SensorNoise::kRunPixels);
+      si = _mm_add_epi32(si, _mm_loadu_si128(reinterpret_cast<const __m128i*>(n)));
+      sj = _mm_add_epi32(sj, _mm_loadu_si128(reinterpret_cast<const __m128i*>(n + 4)));
     }
     si = _mm_srai_epi32(_mm_add_epi32(si, half), SensorNoise::kFracBits);
     sj = _mm_srai_epi32(_mm_add_epi32(sj, half), SensorNoise::kFracBits);
     const __m128i bytes = _mm_shuffle_epi8(_mm_packus_epi16(_mm_packs_epi32(si, sj), si), drop_alpha);
     _mm_storel_epi64(reinterpret_cast<__m128i*>(rgb + 3 * i), bytes);
   }
-  RemapScalar<kNoise>(pinhole_rgba, row_below, taps, i, count, &stream, rgb);
+  RemapScalar<kNoise>(pinhole_rgba, row_below, taps, i, count, noise, seed, rgb);
 }
 #endif
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define IMAV_AVX2 __attribute__((target("avx2"), always_inline)) inline
-
-// 64-bit lanes times a constant modulo 2^64 from 32-bit products (AVX2 has no 64-bit multiply).
-IMAV_AVX2 __m256i MulConstant64(__m256i z, uint64_t c) {
-  const __m256i lo = _mm256_set1_epi64x(static_cast<int64_t>(c & 0xffffffffu));
-  const __m256i hi = _mm256_set1_epi64x(static_cast<int64_t>(c >> 32));
-  const __m256i cross = _mm256_add_epi64(_mm256_mul_epu32(_mm256_srli_epi64(z, 32), lo), _mm256_mul_epu32(z, hi));
-  return _mm256_add_epi64(_mm256_mul_epu32(z, lo), _mm256_slli_epi64(cross, 32));
-}
-
-// SensorNoise::Stream::NextTriple's splitmix64 mix, four draws at once.
-IMAV_AVX2 __m256i Splitmix64(__m256i z) {
-  z = MulConstant64(_mm256_xor_si256(z, _mm256_srli_epi64(z, 30)), 0xBF58476D1CE4E5B9ull);
-  z = MulConstant64(_mm256_xor_si256(z, _mm256_srli_epi64(z, 27)), 0x94D049BB133111EBull);
-  return _mm256_xor_si256(z, _mm256_srli_epi64(z, 31));
-}
 
 // One pixel per 128-bit half: the two texels (8 bytes, of the 16 loaded) of the upper and the lower
 // row at p and q interleaved for pmaddubsw (vertical), regrouped per channel for pmaddwd
@@ -230,95 +211,27 @@ IMAV_AVX2 __m256i SamplePair(const uint8_t* pinhole_rgba, ptrdiff_t row_below, u
   return _mm256_madd_epi16(_mm256_shuffle_epi8(rows, by_channel), horizontal);
 }
 
-// The noise is drawn ahead in blocks of kNoiseGroups groups of eight pixels i..i+7, each group as
-// four registers of two pixels (r, g, b and a spare lane per half) in the order the remap adds
-// them: (i, i+4), (i+2, i+6), (i+1, i+5), (i+3, i+7). Pixel k's draw is draw k + 1 of the stream.
+// The noise samples of pixels k and k + 4 (4 int32 each, from `run`), a half-register each.
+IMAV_AVX2 __m256i NoisePair(const int32_t* run, int k) {
+  return _mm256_inserti128_si256(
+      _mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(run + 4 * k))),
+      _mm_loadu_si128(reinterpret_cast<const __m128i*>(run + 4 * (k + 4))), 1);
+}
+
 // How many pixels ahead the remap prefetches its taps and their texel rows: the hardware
 // prefetchers alone leave it waiting on them (about 15 % of its time on the development machine).
 constexpr size_t kPrefetch = 256;
-constexpr size_t kNoiseGroups = 32;  // even: DrawNoiseAvx512 draws two at a time
-using NoiseDraw = void (*)(const int32_t* table, uint64_t seed, size_t first_pixel, size_t groups, __m256i* out);
-
-// Four draws at a time, of pixels (i, i+1, i+4, i+5) and (i+2, i+3, i+6, i+7), so that the 128-bit-
-// lane unpacks give the block's registers; one vpgatherdd per two pixels.
-__attribute__((target("avx2"))) void DrawNoiseAvx2(const int32_t* table, uint64_t seed, size_t first_pixel,
-                                                   size_t groups, __m256i* out) {
-  auto state = [&](uint64_t pixel) {
-    return static_cast<int64_t>(seed + (first_pixel + pixel + 1) * SensorNoise::kIncrement);
-  };
-  __m256i ab = _mm256_setr_epi64x(state(0), state(1), state(4), state(5));
-  __m256i cd = _mm256_setr_epi64x(state(2), state(3), state(6), state(7));
-  const __m256i advance = _mm256_set1_epi64x(static_cast<int64_t>(8 * SensorNoise::kIncrement));
-  const __m256i slice = _mm256_set1_epi64x(0xfff), slice1 = _mm256_set1_epi64x(0xfff00000000ll);
-  for (size_t g = 0; g < groups; ++g, out += 4) {
-    for (int k = 0; k < 2; ++k) {
-      const __m256i z = Splitmix64(k == 0 ? ab : cd);
-      const __m256i slices01 =
-          _mm256_or_si256(_mm256_and_si256(z, slice), _mm256_and_si256(_mm256_slli_epi64(z, 20), slice1));
-      const __m256i slices2 = _mm256_and_si256(_mm256_srli_epi64(z, 24), slice);
-      out[k] = _mm256_i32gather_epi32(table, _mm256_unpacklo_epi64(slices01, slices2), 4);
-      out[2 + k] = _mm256_i32gather_epi32(table, _mm256_unpackhi_epi64(slices01, slices2), 4);
-    }
-    ab = _mm256_add_epi64(ab, advance);
-    cd = _mm256_add_epi64(cd, advance);
-  }
-}
-
-// The same draws eight at a time with vpmullq, and the samples of sixteen pixels with three
-// 16-lane gathers (r and g of pixels 0-7, of 8-15, b of all), shuffled into the block's order.
-// Vector-extension arithmetic: GCC 12's AVX-512 shift, unpack and gather intrinsics trip its own
-// -Wmaybe-uninitialized.
-__attribute__((target("avx2,avx512f,avx512dq"))) void DrawNoiseAvx512(
-    const int32_t* table, uint64_t seed, size_t first_pixel, size_t groups, __m256i* out) {
-  using U64x8 = uint64_t __attribute__((vector_size(64)));
-  using U32x16 = uint32_t __attribute__((vector_size(64)));
-  auto state = [&](uint64_t pixel) { return seed + (first_pixel + pixel + 1) * SensorNoise::kIncrement; };
-  U64x8 s = {state(0), state(1), state(2), state(3), state(4), state(5), state(6), state(7)};
-  const __m512i zero = _mm512_setzero_si512();
-  // Blocks hold an even number of groups, so drawing one group more stays inside.
-  for (size_t g = 0; g < groups; g += 2, out += 8) {
-    // Slices 0 and 1 of pixel p's draw in dwords 2p and 2p + 1, slice 2 in dword 2p.
-    U32x16 rg[2], b[2];
-    for (int k = 0; k < 2; ++k) {
-      U64x8 z = (s ^ (s >> 30)) * 0xBF58476D1CE4E5B9ull;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-      z ^= z >> 31;
-      rg[k] = reinterpret_cast<U32x16>((z & 0xfff) | ((z << 20) & 0xfff00000000ull));
-      b[k] = reinterpret_cast<U32x16>((z >> 24) & 0xfff);
-      s += 8 * SensorNoise::kIncrement;
-    }
-    const U32x16 blue_index = __builtin_shuffle(b[0], b[1], U32x16{0, 2, 4, 6, 8, 10, 12, 14,  //
-                                                                   16, 18, 20, 22, 24, 26, 28, 30});
-    U32x16 samples[3];
-    for (int k = 0; k < 3; ++k) {
-      const __m512i index = reinterpret_cast<__m512i>(k < 2 ? rg[k] : blue_index);
-      samples[k] = reinterpret_cast<U32x16>(_mm512_mask_i32gather_epi32(zero, 0xffff, index, table, 4));
-    }
-    // Per group, pixels (i, i+4, i+2, i+6) and (i+1, i+5, i+3, i+7), each as r, g, b, b.
-    const U32x16 first0 = __builtin_shuffle(samples[0], samples[2],  //
-                                            U32x16{0, 1, 16, 16, 8, 9, 20, 20, 4, 5, 18, 18, 12, 13, 22, 22});
-    const U32x16 second0 = __builtin_shuffle(samples[0], samples[2],  //
-                                             U32x16{2, 3, 17, 17, 10, 11, 21, 21, 6, 7, 19, 19, 14, 15, 23, 23});
-    const U32x16 first1 = __builtin_shuffle(samples[1], samples[2],  //
-                                            U32x16{0, 1, 24, 24, 8, 9, 28, 28, 4, 5, 26, 26, 12, 13, 30, 30});
-    const U32x16 second1 = __builtin_shuffle(samples[1], samples[2],  //
-                                             U32x16{2, 3, 25, 25, 10, 11, 29, 29, 6, 7, 27, 27, 14, 15, 31, 31});
-    _mm512_storeu_si512(out, reinterpret_cast<__m512i>(first0));
-    _mm512_storeu_si512(out + 2, reinterpret_cast<__m512i>(second0));
-    _mm512_storeu_si512(out + 4, reinterpret_cast<__m512i>(first1));
-    _mm512_storeu_si512(out + 6, reinterpret_cast<__m512i>(second1));
-  }
-}
 
 // Eight pixels an iteration, one per 128-bit half of four registers: a = (i, i+4), b = (i+1, i+5),
 // c = (i+2, i+6), d = (i+3, i+7), so that two packs put pixels i..i+3 in the low half and i+4..i+7
 // in the high one. Per pixel: its upper and lower 16 texel bytes interleaved for pmaddubsw
 // (vertical), regrouped per channel for pmaddwd (horizontal), the weights shuffled out of the
-// taps; the noise from blocks that `draw` fills ahead.
+// taps; the noise of each half loaded from its run.
 template <bool kNoise>
 __attribute__((target("avx2"))) void RemapAvx2(const uint8_t* pinhole_rgba, ptrdiff_t row_below,
                                                const DistortionMapTap* taps, size_t count, const SensorNoise* noise,
-                                               uint64_t seed, NoiseDraw draw, uint8_t* rgb) {
+                                               uint64_t seed, uint8_t* rgb) {
+  static_assert(SensorNoise::kRunPixels % 8 == 0, "an iteration's pixels share a run");
   static_assert(sizeof(DistortionMapTap) == 8, "the weight shuffles assume 8-byte taps");
   const __m256i half = _mm256_set1_epi32(kHalf);
   const __m256i drop_alpha = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1,  //
@@ -329,12 +242,10 @@ __attribute__((target("avx2"))) void RemapAvx2(const uint8_t* pinhole_rgba, ptrd
   const __m256i vertical0 = _mm256_set1_epi16(0x0504), vertical1 = _mm256_set1_epi16(0x0d0c);
   const __m256i horizontal0 = _mm256_set1_epi32(static_cast<int32_t>(0x80078006u));
   const __m256i horizontal1 = _mm256_set1_epi32(static_cast<int32_t>(0x800f800eu));
-  __m256i noise_block[4 * kNoiseGroups];
+  const int32_t* run = nullptr;
   size_t i = 0;
   // Stores write 32 bytes for 24: stop while three more pixels remain so they stay in the image.
   for (; i + 11 <= count; i += 8) {
-    const size_t group = (i / 8) % kNoiseGroups;
-    if (kNoise && group == 0) draw(noise->table(), seed, i, std::min(kNoiseGroups, (count - i) / 8), noise_block);
     const DistortionMapTap* t = taps + i;
     if (i + kPrefetch < count) {
       _mm_prefetch(reinterpret_cast<const char*>(t + kPrefetch), _MM_HINT_T0);
@@ -356,9 +267,10 @@ __attribute__((target("avx2"))) void RemapAvx2(const uint8_t* pinhole_rgba, ptrd
     __m256i d = SamplePair(pinhole_rgba, row_below, t[3].offset, t[7].offset,
                            _mm256_shuffle_epi8(taps26, vertical1), _mm256_shuffle_epi8(taps26, horizontal1));
     if (kNoise) {
-      const __m256i* n = noise_block + 4 * group;
-      a = _mm256_add_epi32(a, n[0]), c = _mm256_add_epi32(c, n[1]);
-      b = _mm256_add_epi32(b, n[2]), d = _mm256_add_epi32(d, n[3]);
+      if (i % SensorNoise::kRunPixels == 0) run = noise->Run(seed, i / SensorNoise::kRunPixels);
+      const int32_t* n = run + 4 * (i % SensorNoise::kRunPixels);
+      a = _mm256_add_epi32(a, NoisePair(n, 0)), b = _mm256_add_epi32(b, NoisePair(n, 1));
+      c = _mm256_add_epi32(c, NoisePair(n, 2)), d = _mm256_add_epi32(d, NoisePair(n, 3));
     }
     a = _mm256_srai_epi32(_mm256_add_epi32(a, half), SensorNoise::kFracBits);
     b = _mm256_srai_epi32(_mm256_add_epi32(b, half), SensorNoise::kFracBits);
@@ -368,8 +280,7 @@ __attribute__((target("avx2"))) void RemapAvx2(const uint8_t* pinhole_rgba, ptrd
     const __m256i packed = _mm256_permutevar8x32_epi32(_mm256_shuffle_epi8(bytes, drop_alpha), join_halves);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(rgb + 3 * i), packed);
   }
-  SensorNoise::Stream stream = StreamAt(noise, seed, i);
-  RemapScalar<kNoise>(pinhole_rgba, row_below, taps, i, count, &stream, rgb);
+  RemapScalar<kNoise>(pinhole_rgba, row_below, taps, i, count, noise, seed, rgb);
 }
 #undef IMAV_AVX2
 #endif
@@ -395,20 +306,13 @@ bool DistortionMap::Supported(RemapPath path) {
 #else
       return false;
 #endif
-    case RemapPath::kAvx512:
-#if defined(__x86_64__) && defined(__GNUC__)
-      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f") &&
-             __builtin_cpu_supports("avx512dq");
-#else
-      return false;
-#endif
   }
   return false;
 }
 
 RemapPath DistortionMap::BestPath() {
   static const RemapPath best = [] {
-    for (RemapPath p : {RemapPath::kAvx512, RemapPath::kAvx2, RemapPath::kSsse3}) {
+    for (RemapPath p : {RemapPath::kAvx2, RemapPath::kSsse3}) {
       if (Supported(p)) return p;
     }
     return RemapPath::kScalar;
@@ -424,33 +328,29 @@ void DistortionMap::Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise,
   const size_t count = taps_.size();
   switch (path) {
 #if defined(__x86_64__) && defined(__GNUC__)
-    case RemapPath::kAvx512:
     case RemapPath::kAvx2:
       if (noise) {
-        RemapAvx2<true>(pinhole_rgba, row_below, taps, count, noise, noise_seed,
-                        path == RemapPath::kAvx512 ? DrawNoiseAvx512 : DrawNoiseAvx2, rgb);
+        RemapAvx2<true>(pinhole_rgba, row_below, taps, count, noise, noise_seed, rgb);
       } else {
-        RemapAvx2<false>(pinhole_rgba, row_below, taps, count, nullptr, noise_seed, nullptr, rgb);
+        RemapAvx2<false>(pinhole_rgba, row_below, taps, count, nullptr, noise_seed, rgb);
       }
       return;
 #endif
 #ifdef __SSSE3__
     case RemapPath::kSsse3:
       if (noise) {
-        RemapSsse3<true>(pinhole_rgba, row_below, taps, count, noise->Start(noise_seed), rgb);
+        RemapSsse3<true>(pinhole_rgba, row_below, taps, count, noise, noise_seed, rgb);
       } else {
-        RemapSsse3<false>(pinhole_rgba, row_below, taps, count, SensorNoise::Stream::Silent(), rgb);
+        RemapSsse3<false>(pinhole_rgba, row_below, taps, count, nullptr, noise_seed, rgb);
       }
       return;
 #endif
-    default: {
-      SensorNoise::Stream stream = StreamAt(noise, noise_seed, 0);
+    default:
       if (noise) {
-        RemapScalar<true>(pinhole_rgba, row_below, taps, 0, count, &stream, rgb);
+        RemapScalar<true>(pinhole_rgba, row_below, taps, 0, count, noise, noise_seed, rgb);
       } else {
-        RemapScalar<false>(pinhole_rgba, row_below, taps, 0, count, &stream, rgb);
+        RemapScalar<false>(pinhole_rgba, row_below, taps, 0, count, nullptr, noise_seed, rgb);
       }
-    }
   }
 }
 

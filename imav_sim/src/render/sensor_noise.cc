@@ -1,31 +1,56 @@
 #include "imav_sim/render/sensor_noise.h"
 
+#include <array>
 #include <cmath>
 
 namespace imav::sim {
 namespace {
 
-// The standard normal quantile: bisection on the CDF (only run when a table is built).
-double NormalQuantile(double p) {
-  double lo = -10.0, hi = 10.0;
-  for (int i = 0; i < 80; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
+constexpr uint64_t kPoolSeed = 0x1A2B3C4D5E6F7081ull;  // one pool for every sigma and run
+constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace
 
 SensorNoise::SensorNoise(double sigma) : sigma_(sigma) {
-  std::array<double, 4096> q{};
-  double variance = 0.0;
-  for (size_t i = 0; i < q.size(); ++i) {
-    q[i] = NormalQuantile((static_cast<double>(i) + 0.5) / static_cast<double>(q.size()));
-    variance += q[i] * q[i] / static_cast<double>(q.size());
+  // Standard normal draws, channel-major: Box-Muller on pairs of 53-bit uniforms in (0, 1).
+  std::vector<double> g(3 * kPoolPixels);
+  uint64_t state = kPoolSeed;
+  auto uniform = [&state] {
+    uint64_t z = (state += kIncrement);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return (static_cast<double>(z >> 11) + 0.5) * 0x1p-53;
+  };
+  for (size_t i = 0; i < g.size(); i += 2) {
+    const double radius = std::sqrt(-2.0 * std::log(uniform())), angle = 2.0 * kPi * uniform();
+    g[i] = radius * std::cos(angle);
+    g[i + 1] = radius * std::sin(angle);
   }
-  const double scale = sigma * std::ldexp(1.0, kFracBits) / std::sqrt(variance);
-  for (size_t i = 0; i < q.size(); ++i) table_[i] = static_cast<int32_t>(std::lround(q[i] * scale));
+  // Each channel to zero mean, then Gram-Schmidt: exactly uncorrelated channels, each of variance sigma^2.
+  std::array<double*, 3> channel = {g.data(), g.data() + kPoolPixels, g.data() + 2 * kPoolPixels};
+  auto dot = [](const double* a, const double* b) {
+    double sum = 0.0;
+    for (size_t i = 0; i < kPoolPixels; ++i) sum += a[i] * b[i];
+    return sum;
+  };
+  for (size_t c = 0; c < 3; ++c) {
+    double mean = 0.0;
+    for (size_t i = 0; i < kPoolPixels; ++i) mean += channel[c][i] / kPoolPixels;
+    for (size_t i = 0; i < kPoolPixels; ++i) channel[c][i] -= mean;
+    for (size_t p = 0; p < c; ++p) {
+      const double along = dot(channel[c], channel[p]);  // channel[p] has unit norm
+      for (size_t i = 0; i < kPoolPixels; ++i) channel[c][i] -= along * channel[p][i];
+    }
+    const double norm = std::sqrt(dot(channel[c], channel[c]));
+    for (size_t i = 0; i < kPoolPixels; ++i) channel[c][i] /= norm;
+  }
+  // Unit-norm channels have variance 1 / kPoolPixels.
+  const double scale = sigma * std::ldexp(1.0, kFracBits) * std::sqrt(double(kPoolPixels));
+  pool_.assign(4 * (kPoolPixels + kRunPixels - 1), 0);
+  for (size_t i = 0; i < kPoolPixels + kRunPixels - 1; ++i) {
+    for (size_t c = 0; c < 3; ++c) pool_[4 * i + c] = static_cast<int32_t>(std::lround(channel[c][i % kPoolPixels] * scale));
+  }
 }
 
 }  // namespace imav::sim

@@ -36,10 +36,9 @@ struct DistortionMapTap {
 };
 
 // The remap's implementations, each giving the same bytes as kScalar (the reference) for the same
-// input and seed: kSsse3 two pixels at a time (the build's baseline), kAvx2 eight with gathered
-// noise, kAvx512 the same with the noise drawn eight at a time by vpmullq and 16-lane gathers.
+// input and seed: kSsse3 two pixels at a time (the build's baseline), kAvx2 eight.
 // DistortionMap::Apply runs the fastest one this CPU has.
-enum class RemapPath { kScalar, kSsse3, kAvx2, kAvx512 };
+enum class RemapPath { kScalar, kSsse3, kAvx2 };
 
 class DistortionMap {
  public:
@@ -54,8 +53,8 @@ class DistortionMap {
 
   // Bilinear samples of `pinhole_rgba` (pinhole().width x height() RGBA8, rows bottom-up as
   // glReadPixels returns them) at every output pixel's source point, plus `noise` (may be null;
-  // output pixel k, row-major, takes draw k + 1 of noise->Start(noise_seed)), rounded and
-  // clamped, into `rgb` (width() x height() x 3, rows top-down). Integer arithmetic
+  // output pixel k, row-major, takes pixel k % kRunPixels of noise->Run(noise_seed, k / kRunPixels)),
+  // rounded and clamped, into `rgb` (width() x height() x 3, rows top-down). Integer arithmetic
   // throughout (6 fractional bits after the vertical blend, 12, the noise's, after the horizontal
   // one), so every build gives the same bytes.
   void Apply(const uint8_t* pinhole_rgba, const SensorNoise* noise, uint64_t noise_seed, uint8_t* rgb) const {
