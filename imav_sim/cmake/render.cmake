@@ -11,7 +11,7 @@ target_link_libraries(imav_sim_render PUBLIC imav_common PRIVATE PkgConfig::OSME
 imav_strict(imav_sim_render)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   # The remap's baseline is SSSE3 (pmaddubsw, pshufb; DistortionMap::Build refuses a CPU without
-  # it); its AVX2 and AVX-512 paths are compiled per function and chosen at run time.
+  # it); its AVX2 path is compiled per function and chosen at run time.
   set_source_files_properties(src/render/distortion_map.cc PROPERTIES COMPILE_OPTIONS -mssse3)
 endif()
 
