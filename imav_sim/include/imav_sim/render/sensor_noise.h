@@ -7,9 +7,8 @@
 // fresh draw per pixel cost two 64-bit multiplies and three table look-ups, a third of the
 // render), two pixels share a pool sample with probability 1 / kPoolPixels, as drawing with
 // replacement from the pool would, and the same seed gives the same noise on every machine and
-// code path. What repeats in every frame are the pool's own sample statistics: two pixels a lag
-// below kRunPixels apart in a row correlate as the pool does at that lag, about
-// 1 / sqrt(kPoolPixels) (0.8 %).
+// code path. What repeats in every frame are the pool's own sample statistics: two pixels of a run
+// correlate as the pool does at their lag, by about 1 / sqrt(kPoolPixels) (0.8 %).
 #pragma once
 
 #include <cstddef>
