@@ -14,14 +14,8 @@ constexpr double kPi = 3.14159265358979323846;
 SensorNoise::SensorNoise(double sigma) : sigma_(sigma) {
   // Standard normal draws, channel-major: Box-Muller on pairs of 53-bit uniforms in (0, 1).
   std::vector<double> g(3 * kPoolPixels);
-  uint64_t state = kPoolSeed;
-  auto uniform = [&state] {
-    uint64_t z = (state += kIncrement);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return (static_cast<double>(z >> 11) + 0.5) * 0x1p-53;
-  };
+  uint64_t draw = 0;
+  auto uniform = [&draw] { return (static_cast<double>(MixSeed(kPoolSeed, draw++) >> 11) + 0.5) * 0x1p-53; };
   for (size_t i = 0; i < g.size(); i += 2) {
     const double radius = std::sqrt(-2.0 * std::log(uniform())), angle = 2.0 * kPi * uniform();
     g[i] = radius * std::cos(angle);

@@ -15,6 +15,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "imav_sim/random.h"
+
 namespace imav::sim {
 
 class SensorNoise {
@@ -24,9 +26,7 @@ class SensorNoise {
 
   static constexpr int kPoolBits = 14;
   static constexpr size_t kPoolPixels = size_t{1} << kPoolBits;
-  static constexpr int kRunBits = 6;
-  static constexpr size_t kRunPixels = size_t{1} << kRunBits;
-  static constexpr uint64_t kIncrement = 0x9E3779B97F4A7C15ull;  // splitmix64's counter step
+  static constexpr size_t kRunPixels = 64;
 
   explicit SensorNoise(double sigma);  // sigma in [0, kMaxSigma] grey levels
   double sigma() const { return sigma_; }
@@ -38,11 +38,7 @@ class SensorNoise {
   // Where run `run` of seed `seed` starts in the pool, in [0, kPoolPixels): the top bits of
   // splitmix64 draw run + 1.
   static size_t Offset(uint64_t seed, size_t run) {
-    uint64_t z = seed + (run + 1) * kIncrement;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return static_cast<size_t>(z >> (64 - kPoolBits));
+    return static_cast<size_t>(MixSeed(seed, run) >> (64 - kPoolBits));
   }
 
  private:
