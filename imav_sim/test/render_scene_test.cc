@@ -169,7 +169,7 @@ TEST_F(RenderSceneTest, DistractorsHideFramesInFrontAndAreHiddenBehindWalls) {
 
 TEST_F(RenderSceneTest, PaintersOrderDrawsWhatTheDepthBufferDraws) {
   // Without distractors the scene is drawn without a depth buffer, its interior clipped to the
-  // openings' images; a box buried under the ground (hidden from every pose) turns the depth
+  // openings' images and the ground the house hides left out; a box buried under the ground (hidden from every pose) turns the depth
   // buffer on. Seen from outside, beside and above the house, through both openings (also close
   // and oblique), inside the window and in the house, the images must agree but where the depth
   // buffer cannot resolve two interior faces meeting at a corner: a few pixels, which then differ by at most the sun's share of the interior's shading (the faces share their
@@ -183,6 +183,8 @@ TEST_F(RenderSceneTest, PaintersOrderDrawsWhatTheDepthBufferDraws) {
       test::OpticalInWorld(m_, 11.0, 0.0, 2.5, 90.0),         test::OpticalInWorld(m_, 2.0, 0.0, 6.0, 0.0, 30.0),
       test::OpticalInWorld(m_, 22.0, 3.0, 1.0, 160.0),       test::OpticalInWorld(m_, x - 0.5, -0.5, 1.2, -40.0),
       test::OpticalInWorld(m_, x - 1.0, 1.0, 0.6, 30.0, -10.0),
+      // Beside the house, where it hides the ground beyond it (left out in the painter's order).
+      test::OpticalInWorld(m_, 13.0, 10.0, 1.0, -90.0),       test::OpticalInWorld(m_, 14.0, -7.0, 0.5, 100.0, 10.0),
       // A view in which T-junctions between the wall's pieces once left pixels uncovered.
       test::OpticalInWorld(m_, 5.983, -2.750, 0.393, 29.422, -3.723, 9.173)};
   const RenderSettings plain = test::NoiseFree();

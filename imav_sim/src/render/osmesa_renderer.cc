@@ -16,7 +16,8 @@
 // Other edges (house against sky, ground against wall) are not anti-aliased. Seen from outside the
 // house, its interior shows only through the door and the window, so in painter's order it is
 // drawn only inside the scissor boxes of their images: fragments the hull would paint over anyway
-// are most of llvmpipe's work near the house (the depth-buffered path draws it whole).
+// are most of llvmpipe's work near the house (the depth-buffered path draws it whole). For the same
+// reason the ground cells the house hides from the camera are left out (GroundCellHidden).
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/glext.h>
@@ -29,6 +30,7 @@
 #include <optional>
 
 #include "imav_sim/render/distortion_map.h"
+#include "imav_sim/render/ground_visibility.h"
 #include "imav_sim/render/scene_mesh.h"
 #include "imav_sim/render/sensor_noise.h"
 #include "imav_sim/renderer.h"
@@ -277,6 +279,8 @@ class OsMesaRenderer final : public Renderer {
  private:
   bool MakeCurrent(std::string* error);
   void UploadScene(const std::vector<Distractor>& distractors);
+  // The ground cells the house does not hide; for the painter's order, with its interior drawn.
+  void DrawVisibleGround(const Eigen::Isometry3d& optical_in_world);
   // Draws the pinhole view and reads it back into `rgba`.
   void DrawPinhole(const Eigen::Isometry3d& optical_in_world, const RenderSettings& settings, uint8_t* rgba);
   bool CheckGl(const char* what, std::string* error);
@@ -410,6 +414,19 @@ void OsMesaRenderer::UploadScene(const std::vector<Distractor>& distractors) {
   uploaded_distractors_ = distractors;
 }
 
+void OsMesaRenderer::DrawVisibleGround(const Eigen::Isometry3d& optical_in_world) {
+  size_t begin = 0, end = 0;  // a run of visible cells' vertices, drawn at once
+  for (const StaticScene::GroundCell& cell : static_scene_.ground) {
+    if (GroundCellHidden(arena_.house, map_.pinhole(), optical_in_world, kNear, cell.lo, cell.hi)) continue;
+    if (cell.begin != end) {
+      if (end > begin) glDrawArrays(GL_TRIANGLES, static_cast<GLint>(begin), static_cast<GLsizei>(end - begin));
+      begin = cell.begin;
+    }
+    end = cell.end;
+  }
+  if (end > begin) glDrawArrays(GL_TRIANGLES, static_cast<GLint>(begin), static_cast<GLsizei>(end - begin));
+}
+
 void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, const RenderSettings& s, uint8_t* rgba) {
   const PinholeView& p = map_.pinhole();
   const Eigen::Matrix4f world_to_clip =
@@ -438,7 +455,7 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
   if (!interior) {
     glDrawArrays(GL_TRIANGLES, 0, static_vertices_);
   } else {
-    glDrawArrays(GL_TRIANGLES, 0, interior_begin_);
+    DrawVisibleGround(optical_in_world);
     glEnable(GL_SCISSOR_TEST);
     for (const PixelBox& b : *interior) {
       glScissor(b.x, b.y, b.width, b.height);

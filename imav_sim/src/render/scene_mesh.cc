@@ -187,7 +187,11 @@ StaticScene StaticSceneMesh(const Arena& arena) {
   std::vector<Quad> all = ground;
   for (const auto* group : {&floor_cell, &parts[0], &parts[1], &parts[2]}) all.insert(all.end(), group->begin(), group->end());
   StaticScene scene;
-  Emit(ground, all, &scene.vertices);
+  for (const Quad& cell : ground) {
+    const size_t begin = scene.vertices.size();
+    Emit({cell}, all, &scene.vertices);
+    scene.ground.push_back({cell.corners[0].head<2>(), cell.corners[2].head<2>(), begin, scene.vertices.size()});
+  }
   scene.interior_begin = scene.vertices.size();
   Emit(floor_cell, all, &scene.vertices);
   for (const Part part : {Part::kCavity, Part::kReveal}) Emit(parts[static_cast<size_t>(part)], all, &scene.vertices);

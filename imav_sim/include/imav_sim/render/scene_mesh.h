@@ -27,6 +27,12 @@ using Mesh = std::vector<MeshVertex>;  // a triangle list
 // pieces meet, each one's edge carries the other's corners (no T-junctions).
 struct StaticScene {
   Mesh vertices;
+  // The ground outside the house, vertices [0, interior_begin), cell by cell in order.
+  struct GroundCell {
+    Eigen::Vector2d lo, hi;  // its extent on z = 0
+    size_t begin, end;       // its vertices
+  };
+  std::vector<GroundCell> ground;
   size_t interior_begin = 0, interior_end = 0;  // the interior's vertices
 };
 StaticScene StaticSceneMesh(const Arena& arena);
