@@ -1,5 +1,6 @@
-// GroundCellHidden: the ground cells the painter's order may leave out, checked against sight
-// lines to sampled points (the images' equality is PaintersOrderDrawsWhatTheDepthBufferDraws).
+// GroundCellHidden and GroundRows: the ground cells the painter's order may leave out and the rows
+// it may fill as a block, checked against sight lines (the images' equality with the depth-buffered
+// path is PaintersOrderDrawsWhatTheDepthBufferDraws).
 #include <gtest/gtest.h>
 
 #include <random>
@@ -87,6 +88,56 @@ TEST_F(GroundVisibilityTest, NoPointOfAHiddenCellIsInSight) {
     }
   }
   EXPECT_GT(hidden, 40) << "too few hidden cells to test";
+}
+
+TEST_F(GroundVisibilityTest, GroundRowsAreTheRowsBelowTheHorizon) {
+  const Eigen::Vector2d half = m_.arena.ground_size / 2;
+  const Eigen::Vector2d lo = m_.arena.ground_centre - half, hi = m_.arena.ground_centre + half;
+  const PinholeView& v = map_.pinhole();
+  // Level at 1 m over the take-off point: the ground's far edge, a line square to the view d metres
+  // ahead, is the image row v = cy + fy / d, the last of the ground rows.
+  const Eigen::Isometry3d takeoff = test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0);
+  const RowSpan level = GroundRows(v, takeoff, kNear, lo, hi);
+  const double d = hi.x() - takeoff.translation().x();
+  const double horizon_row = v.height - 1 - (v.cy + v.fy / d);
+  EXPECT_EQ(level.first, 0);
+  EXPECT_NEAR(level.last, horizon_row, 2.0);
+  // Looking up at the sky: none; looking down from 2 m: all.
+  const RowSpan up = GroundRows(v, test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0, -60.0), kNear, lo, hi);
+  EXPECT_EQ(up.last - up.first, 0);
+  const RowSpan down = GroundRows(v, test::OpticalInWorld(m_, 0.0, 0.0, 2.0, 0.0, 80.0), kNear, lo, hi);
+  EXPECT_EQ(down.first, 0);
+  EXPECT_EQ(down.last, v.height);
+}
+
+TEST_F(GroundVisibilityTest, EveryPixelOfTheGroundRowsSeesTheGround) {
+  // Random poses, rolled and pitched; every pixel of the rows returned must look at the ground
+  // rectangle beyond the near plane.
+  const Eigen::Vector2d half = m_.arena.ground_size / 2;
+  const Eigen::Vector2d lo = m_.arena.ground_centre - half, hi = m_.arena.ground_centre + half;
+  const PinholeView& v = map_.pinhole();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int rows = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Isometry3d pose =
+        test::OpticalInWorld(m_, -20 + 50 * unit(rng), -25 + 50 * unit(rng), 0.05 + 4 * unit(rng), 360 * unit(rng),
+                             60 * (unit(rng) - 0.5), 60 * (unit(rng) - 0.5));
+    const RowSpan span = GroundRows(v, pose, kNear, lo, hi);
+    ASSERT_LE(span.first, span.last);
+    for (int row = span.first; row < span.last; ++row, ++rows) {
+      for (int u = 0; u < v.width; u += 7) {
+        const Eigen::Vector3d ray = pose.linear() * Eigen::Vector3d((u - v.cx) / v.fx, (v.height - 1 - row - v.cy) / v.fy, 1);
+        ASSERT_LT(ray.z(), 0) << "trial " << trial << " row " << row;
+        const double t = -pose.translation().z() / ray.z();
+        const Eigen::Vector3d hit = pose.translation() + t * ray;
+        ASSERT_GE(t, kNear) << "trial " << trial;
+        ASSERT_TRUE((hit.head<2>().array() >= lo.array()).all() && (hit.head<2>().array() <= hi.array()).all())
+            << "trial " << trial << " row " << row << " hits " << hit.transpose();
+      }
+    }
+  }
+  EXPECT_GT(rows, 10000) << "too few ground rows to test";
 }
 
 }  // namespace

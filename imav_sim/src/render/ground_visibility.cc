@@ -81,4 +81,36 @@ bool GroundCellHidden(const Box& hull, const PinholeView& view, const Eigen::Iso
   });
 }
 
+RowSpan GroundRows(const PinholeView& view, const Eigen::Isometry3d& optical_in_world, double near,
+                   const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  const Vector3d camera = optical_in_world.translation();
+  const Eigen::Matrix3d rotation = optical_in_world.linear();
+  const Eigen::Vector2d inner_lo = lo.array() + kShrink, inner_hi = hi.array() - kShrink;
+  // Whether the pixel (u, v) sees the ground inside the rectangle: its ray, of depth 1 in the
+  // optical frame, reaches z = 0 at depth t.
+  auto sees_ground = [&](double u, double v) {
+    const Vector3d ray = rotation * Vector3d((u - view.cx) / view.fx, (v - view.cy) / view.fy, 1.0);
+    if (ray.z() >= 0) return false;
+    const double t = -camera.z() / ray.z();
+    const Eigen::Vector2d hit = (camera + t * ray).head<2>();
+    return t >= 2 * near && (hit.array() >= inner_lo.array()).all() && (hit.array() <= inner_hi.array()).all();
+  };
+  // The rays that reach the rectangle form a convex set, so a row does if its two ends (a pixel
+  // beyond the view on each side) do, and such rows are consecutive.
+  std::vector<bool> inside(static_cast<size_t>(view.height));
+  for (int row = 0; row < view.height; ++row) {
+    const double v = view.height - 1 - row;  // GL window row to pinhole pixel row
+    inside[static_cast<size_t>(row)] = sees_ground(-1.0, v) && sees_ground(view.width, v);
+  }
+  const auto first = std::find(inside.begin(), inside.end(), true);
+  if (first == inside.end()) return {};
+  const auto last = std::find(first, inside.end(), false);
+  // A row of margin where the span ends inside the view.
+  RowSpan span{static_cast<int>(first - inside.begin()), static_cast<int>(last - inside.begin())};
+  if (span.first > 0) ++span.first;
+  if (span.last < view.height) --span.last;
+  if (span.last <= span.first) return {};
+  return span;
+}
+
 }  // namespace imav::sim

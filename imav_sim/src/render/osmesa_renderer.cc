@@ -17,7 +17,12 @@
 // house, its interior shows only through the door and the window, so in painter's order it is
 // drawn only inside the scissor boxes of their images: fragments the hull would paint over anyway
 // are most of llvmpipe's work near the house (the depth-buffered path draws it whole). For the same
-// reason the ground cells the house hides from the camera are left out (GroundCellHidden).
+// reason the ground cells the house hides from the camera are left out (GroundCellHidden). The rows
+// that see nothing but the ground (GroundRows), up to half of a frame, are not rasterised at all:
+// they are filled with the ground's colour by glClearTexSubImage, a memset, and the rest with the
+// sky's (cheaper than llvmpipe's own clear). The bytes filled in are the ones llvmpipe writes for
+// the sky and the ground under the frame's lighting, read back from a probe drawn once per lighting,
+// so the image is the same to the bit.
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/glext.h>
@@ -154,6 +159,23 @@ bool LinkProgram(const char* vertex, const char* fragment, Program* program, std
   return true;
 }
 
+// Uses `program` with the view and the lighting of `s`.
+void UseProgram(const Program& program, const Eigen::Matrix4f& world_to_clip, const RenderSettings& s) {
+  const Eigen::Vector3f towards_sun = (-s.sun_direction.normalized()).cast<float>();
+  glUseProgram(program.id);
+  glUniformMatrix4fv(program.world_to_clip, 1, GL_FALSE, world_to_clip.data());
+  glUniform3fv(program.towards_sun, 1, towards_sun.data());
+  glUniform1f(program.ambient, static_cast<float>(s.ambient));
+  glUniform1f(program.sun, static_cast<float>(s.sun));
+  glUniform1f(program.exposure, static_cast<float>(s.exposure));
+}
+
+// The sky's colour as the clear colour.
+void ClearToSky(const Arena& arena, const RenderSettings& s) {
+  const Eigen::Vector3d sky = (arena.sky_colour * s.exposure).cwiseMin(1.0);
+  glClearColor(static_cast<float>(sky.x()), static_cast<float>(sky.y()), static_cast<float>(sky.z()), 1.0f);
+}
+
 // Binds `vbo` to `vao` with float attributes of the given sizes, packed in that order.
 void DescribeVertices(GLuint vao, GLuint vbo, std::initializer_list<int> sizes, size_t stride) {
   glBindVertexArray(vao);
@@ -281,6 +303,16 @@ class OsMesaRenderer final : public Renderer {
   void UploadScene(const std::vector<Distractor>& distractors);
   // The ground cells the house does not hide; for the painter's order, with its interior drawn.
   void DrawVisibleGround(const Eigen::Isometry3d& optical_in_world);
+  // The bytes llvmpipe writes for the sky (the clear colour) and the ground under `settings`'
+  // lighting, found by drawing them once per lighting: blocks of them are filled in by hand.
+  struct LitColours {
+    double ambient, sun, exposure;
+    Eigen::Vector3d sun_direction;
+    std::array<uint8_t, 4> sky, ground;
+  };
+  const LitColours& Colours(const RenderSettings& settings);
+  // Rows [first, last) of the colour buffer set to `rgba`, at the cost of a memset.
+  void FillRows(int first, int last, const std::array<uint8_t, 4>& rgba);
   // Draws the pinhole view and reads it back into `rgba`.
   void DrawPinhole(const Eigen::Isometry3d& optical_in_world, const RenderSettings& settings, uint8_t* rgba);
   bool CheckGl(const char* what, std::string* error);
@@ -290,8 +322,10 @@ class OsMesaRenderer final : public Renderer {
   OSMesaContext context_ = nullptr;
   std::vector<uint8_t> default_buffer_ = std::vector<uint8_t>(4 * 4 * 4);  // OSMesa needs one; unused
   Program scene_program_, frame_program_;
-  GLuint scene_vao_ = 0, scene_vbo_ = 0, frame_vao_ = 0, frame_vbo_ = 0;
-  GLuint fbo_ = 0, depth_fbo_ = 0, colour_ = 0, depth_ = 0;  // the colour buffer alone, and with depth
+  GLuint scene_vao_ = 0, scene_vbo_ = 0, frame_vao_ = 0, frame_vbo_ = 0, probe_vao_ = 0, probe_vbo_ = 0;
+  GLuint fbo_ = 0, depth_fbo_ = 0, colour_ = 0, depth_ = 0;  // the colour texture alone, and with depth
+  PFNGLCLEARTEXSUBIMAGEPROC clear_tex_sub_image_ = nullptr;
+  std::optional<LitColours> colours_;
   GLsizei static_vertices_ = 0, distractor_vertices_ = 0, interior_begin_ = 0, interior_end_ = 0;
   std::optional<std::vector<Distractor>> uploaded_distractors_;
   StaticScene static_scene_;
@@ -307,12 +341,14 @@ OsMesaRenderer::~OsMesaRenderer() {
   if (MakeCurrent(nullptr)) {
     glDeleteFramebuffers(1, &fbo_);
     glDeleteFramebuffers(1, &depth_fbo_);
-    glDeleteRenderbuffers(1, &colour_);
+    glDeleteTextures(1, &colour_);
     glDeleteRenderbuffers(1, &depth_);
     glDeleteBuffers(1, &scene_vbo_);
     glDeleteBuffers(1, &frame_vbo_);
+    glDeleteBuffers(1, &probe_vbo_);
     glDeleteVertexArrays(1, &scene_vao_);
     glDeleteVertexArrays(1, &frame_vao_);
+    glDeleteVertexArrays(1, &probe_vao_);
     glDeleteProgram(scene_program_.id);
     glDeleteProgram(frame_program_.id);
   }
@@ -368,10 +404,22 @@ bool OsMesaRenderer::Init(std::string* error) {
   glGenBuffers(1, &frame_vbo_);
   DescribeVertices(frame_vao_, frame_vbo_, {3, 3, 4, 4}, sizeof(FrameVertex));
   static_scene_ = StaticSceneMesh(arena_);
+  // The probe: a face of the ground's normal and colour over the whole view, given in clip
+  // coordinates (drawn with an identity world_to_clip).
+  glGenVertexArrays(1, &probe_vao_);
+  glGenBuffers(1, &probe_vbo_);
+  DescribeVertices(probe_vao_, probe_vbo_, {3, 3, 3}, sizeof(MeshVertex));
+  const Eigen::Vector3f ground = arena_.ground_colour.cast<float>();
+  Mesh probe;
+  for (const Eigen::Vector2f& corner : {Eigen::Vector2f(-1, -1), Eigen::Vector2f(3, -1), Eigen::Vector2f(-1, 3)}) {
+    probe.push_back({{corner.x(), corner.y(), 0.5f}, {0, 0, 1}, {ground.x(), ground.y(), ground.z()}});
+  }
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(probe.size() * sizeof(MeshVertex)), probe.data(), GL_STATIC_DRAW);
 
-  glGenRenderbuffers(1, &colour_);
-  glBindRenderbuffer(GL_RENDERBUFFER, colour_);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, p.width, p.height);
+  // A texture, not a renderbuffer, so that blocks of it can be filled by glClearTexSubImage.
+  glGenTextures(1, &colour_);
+  glBindTexture(GL_TEXTURE_2D, colour_);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, p.width, p.height);
   glGenRenderbuffers(1, &depth_);
   glBindRenderbuffer(GL_RENDERBUFFER, depth_);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, p.width, p.height);
@@ -379,16 +427,19 @@ bool OsMesaRenderer::Init(std::string* error) {
   for (GLuint* fbo : {&fbo_, &depth_fbo_}) {
     glGenFramebuffers(1, fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, *fbo);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colour_, 0);
     if (fbo == &depth_fbo_) glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       return SetError(error, "the framebuffer is incomplete"), false;
     }
   }
 
-  // Core in 4.5 but not among libOSMesa's exported symbols: look it up.
+  // Core in 4.5 but not among libOSMesa's exported symbols: look them up.
   auto clip_control = reinterpret_cast<PFNGLCLIPCONTROLPROC>(OSMesaGetProcAddress("glClipControl"));
-  if (!clip_control) return SetError(error, "the OpenGL implementation lacks glClipControl"), false;
+  clear_tex_sub_image_ = reinterpret_cast<PFNGLCLEARTEXSUBIMAGEPROC>(OSMesaGetProcAddress("glClearTexSubImage"));
+  if (!clip_control || !clear_tex_sub_image_) {
+    return SetError(error, "the OpenGL implementation lacks glClipControl or glClearTexSubImage"), false;
+  }
   clip_control(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   glDepthFunc(GL_GREATER);
   glClearDepth(0.0);
@@ -414,6 +465,36 @@ void OsMesaRenderer::UploadScene(const std::vector<Distractor>& distractors) {
   uploaded_distractors_ = distractors;
 }
 
+const OsMesaRenderer::LitColours& OsMesaRenderer::Colours(const RenderSettings& s) {
+  if (colours_ && colours_->ambient == s.ambient && colours_->sun == s.sun && colours_->exposure == s.exposure &&
+      colours_->sun_direction == s.sun_direction) {
+    return *colours_;
+  }
+  // Pixel (0, 0) cleared to the sky, pixel (1, 0) painted with the ground's face, read back.
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  glViewport(0, 0, map_.pinhole().width, map_.pinhole().height);
+  ClearToSky(arena_, s);
+  glClear(GL_COLOR_BUFFER_BIT);
+  UseProgram(scene_program_, Eigen::Matrix4f::Identity(), s);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(1, 0, 1, 1);
+  glBindVertexArray(probe_vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDisable(GL_SCISSOR_TEST);
+  std::array<uint8_t, 8> pixels{};
+  glReadPixels(0, 0, 2, 1, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+  colours_ = LitColours{s.ambient, s.sun, s.exposure, s.sun_direction, {}, {}};
+  std::copy(pixels.begin(), pixels.begin() + 4, colours_->sky.begin());
+  std::copy(pixels.begin() + 4, pixels.end(), colours_->ground.begin());
+  return *colours_;
+}
+
+void OsMesaRenderer::FillRows(int first, int last, const std::array<uint8_t, 4>& rgba) {
+  if (last <= first) return;
+  clear_tex_sub_image_(colour_, 0, 0, first, 0, map_.pinhole().width, last - first, 1, GL_RGBA, GL_UNSIGNED_BYTE,
+                       rgba.data());
+}
+
 void OsMesaRenderer::DrawVisibleGround(const Eigen::Isometry3d& optical_in_world) {
   size_t begin = 0, end = 0;  // a run of visible cells' vertices, drawn at once
   for (const StaticScene::GroundCell& cell : static_scene_.ground) {
@@ -431,23 +512,27 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
   const PinholeView& p = map_.pinhole();
   const Eigen::Matrix4f world_to_clip =
       (OpticalToClip(p, kNear) * optical_in_world.inverse(Eigen::Isometry).matrix()).cast<float>();
-  const Eigen::Vector3f towards_sun = (-s.sun_direction.normalized()).cast<float>();
-  auto set_uniforms = [&](const Program& program) {
-    glUseProgram(program.id);
-    glUniformMatrix4fv(program.world_to_clip, 1, GL_FALSE, world_to_clip.data());
-    glUniform3fv(program.towards_sun, 1, towards_sun.data());
-    glUniform1f(program.ambient, static_cast<float>(s.ambient));
-    glUniform1f(program.sun, static_cast<float>(s.sun));
-    glUniform1f(program.exposure, static_cast<float>(s.exposure));
-  };
 
   const bool depth = distractor_vertices_ > 0;
-  glBindFramebuffer(GL_FRAMEBUFFER, depth ? depth_fbo_ : fbo_);
-  glViewport(0, 0, p.width, p.height);
-  const Eigen::Vector3d sky = (arena_.sky_colour * s.exposure).cwiseMin(1.0);
-  glClearColor(static_cast<float>(sky.x()), static_cast<float>(sky.y()), static_cast<float>(sky.z()), 1.0f);
-  glClear(depth ? GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT);
-  set_uniforms(scene_program_);
+  // Without depth, the rows that see only the ground are filled with its colour and the rest with
+  // the sky's; the ground is then drawn only outside them. With depth, the sky is a clear.
+  RowSpan ground_rows;
+  if (depth) {
+    glBindFramebuffer(GL_FRAMEBUFFER, depth_fbo_);
+    glViewport(0, 0, p.width, p.height);
+    ClearToSky(arena_, s);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  } else {
+    const LitColours& lit = Colours(s);
+    const Eigen::Vector2d half = arena_.ground_size / 2;
+    ground_rows = GroundRows(p, optical_in_world, kNear, arena_.ground_centre - half, arena_.ground_centre + half);
+    FillRows(0, ground_rows.first, lit.sky);
+    FillRows(ground_rows.first, ground_rows.last, lit.ground);
+    FillRows(ground_rows.last, p.height, lit.sky);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    glViewport(0, 0, p.width, p.height);
+  }
+  UseProgram(scene_program_, world_to_clip, s);
   glBindVertexArray(scene_vao_);
   const std::optional<std::vector<PixelBox>> interior =
       depth ? std::nullopt : InteriorBoxes(arena_, p, optical_in_world);
@@ -455,8 +540,12 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
   if (!interior) {
     glDrawArrays(GL_TRIANGLES, 0, static_vertices_);
   } else {
-    DrawVisibleGround(optical_in_world);
     glEnable(GL_SCISSOR_TEST);
+    for (const RowSpan& rows : {RowSpan{0, ground_rows.first}, RowSpan{ground_rows.last, p.height}}) {
+      if (rows.last <= rows.first) continue;
+      glScissor(0, rows.first, p.width, rows.last - rows.first);
+      DrawVisibleGround(optical_in_world);
+    }
     for (const PixelBox& b : *interior) {
       glScissor(b.x, b.y, b.width, b.height);
       glDrawArrays(GL_TRIANGLES, interior_begin_, interior_end_ - interior_begin_);
@@ -473,7 +562,7 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
       FrameRingMesh(arena_, {RingMargin(*landmarks[0], camera, focal), RingMargin(*landmarks[1], camera, focal)});
   glBindBuffer(GL_ARRAY_BUFFER, frame_vbo_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ring.size() * sizeof(FrameVertex)), ring.data(), GL_STREAM_DRAW);
-  set_uniforms(frame_program_);
+  UseProgram(frame_program_, world_to_clip, s);
   glBindVertexArray(frame_vao_);
   glEnable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
@@ -481,7 +570,7 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
   glDisable(GL_BLEND);
   if (depth) {
     glEnable(GL_DEPTH_TEST);
-    set_uniforms(scene_program_);
+    UseProgram(scene_program_, world_to_clip, s);
     glBindVertexArray(scene_vao_);
     glDrawArrays(GL_TRIANGLES, static_vertices_, distractor_vertices_);
     glDisable(GL_DEPTH_TEST);

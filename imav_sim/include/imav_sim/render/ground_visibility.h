@@ -1,7 +1,10 @@
-// Which pieces of the ground the house hides: the painter's order paints the ground first and the
-// house over it, so near the façade most of the ground drawn would be painted over (half a frame's
-// fill). A cell that is hidden wherever the view can show it can be left out, and the image stays
-// the same to the bit.
+// What the view sees of the ground, for the painter's order, which paints the ground first and
+// everything else over it:
+// - the cells the house hides wherever the view can show them (near the façade, half a frame's
+//   fill) can be left out;
+// - the rows that see nothing but the ground plane (up to half of every frame) can be filled with
+//   its colour as a block instead of being rasterised.
+// Either way the image stays the same to the bit.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -18,5 +21,15 @@ namespace imav::sim {
 // and for a hull drawn whole, its openings filled by what lies behind them.
 bool GroundCellHidden(const Box& hull, const PinholeView& view, const Eigen::Isometry3d& optical_in_world, double near,
                       const Eigen::Vector2d& lo, const Eigen::Vector2d& hi);
+
+// The pinhole view's rows, as GL window rows (0 at the bottom), whose every pixel looks at the
+// ground plane z = 0 inside the rectangle [lo, hi] (1 cm smaller) at least 2 `near` ahead of the
+// camera: [first, last), empty when first == last. A row of margin is left out where the span ends
+// inside the view.
+struct RowSpan {
+  int first = 0, last = 0;
+};
+RowSpan GroundRows(const PinholeView& view, const Eigen::Isometry3d& optical_in_world, double near,
+                   const Eigen::Vector2d& lo, const Eigen::Vector2d& hi);
 
 }  // namespace imav::sim
