@@ -3,7 +3,7 @@
 
 add_library(imav_sim_render
   src/render/distortion_map.cc
-  src/render/ground_visibility.cc
+  src/render/view_regions.cc
   src/render/osmesa_renderer.cc
   src/render/scene_mesh.cc
   src/render/sensor_noise.cc)
@@ -33,7 +33,7 @@ if(CATKIN_ENABLE_TESTING)
     test/render_corner_measure.cc
     test/render_corners_test.cc
     test/render_distortion_map_test.cc
-    test/render_ground_visibility_test.cc
+    test/render_view_regions_test.cc
     test/render_scene_test.cc)
   target_link_libraries(imav_sim_render_test imav_sim_render gtest_main)
   imav_strict(imav_sim_render_test)

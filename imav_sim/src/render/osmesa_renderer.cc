@@ -17,12 +17,13 @@
 // house, its interior shows only through the door and the window, so in painter's order it is
 // drawn only inside the scissor boxes of their images: fragments the hull would paint over anyway
 // are most of llvmpipe's work near the house (the depth-buffered path draws it whole). For the same
-// reason the ground cells the house hides from the camera are left out (GroundCellHidden). The rows
-// that see nothing but the ground (GroundRows), up to half of a frame, are not rasterised at all:
-// they are filled with the ground's colour by glClearTexSubImage, a memset, and the rest with the
-// sky's (cheaper than llvmpipe's own clear). The bytes filled in are the ones llvmpipe writes for
-// the sky and the ground under the frame's lighting, read back from a probe drawn once per lighting,
-// so the image is the same to the bit.
+// reason the ground cells the house hides from the camera are left out (GroundCellHidden). What sees
+// a single plain surface is not rasterised at all but filled with its colour by glClearTexSubImage,
+// a memset: the rows that see nothing but the ground (GroundRows), up to half of a frame, and near
+// the façade everything around the frames' box (FacadeBusyBox), which sees nothing but the wall; the
+// rest is filled with the sky's colour (cheaper than llvmpipe's own clear). The bytes filled in are
+// the ones llvmpipe writes for the sky, the ground and the wall under the frame's lighting, read
+// back from a probe drawn once per lighting, so the image is the same to the bit.
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/glext.h>
@@ -35,7 +36,7 @@
 #include <optional>
 
 #include "imav_sim/render/distortion_map.h"
-#include "imav_sim/render/ground_visibility.h"
+#include "imav_sim/render/view_regions.h"
 #include "imav_sim/render/scene_mesh.h"
 #include "imav_sim/render/sensor_noise.h"
 #include "imav_sim/renderer.h"
@@ -303,16 +304,17 @@ class OsMesaRenderer final : public Renderer {
   void UploadScene(const std::vector<Distractor>& distractors);
   // The ground cells the house does not hide; for the painter's order, with its interior drawn.
   void DrawVisibleGround(const Eigen::Isometry3d& optical_in_world);
-  // The bytes llvmpipe writes for the sky (the clear colour) and the ground under `settings`'
-  // lighting, found by drawing them once per lighting: blocks of them are filled in by hand.
+  // The bytes llvmpipe writes for the sky (the clear colour), the ground and the façade's wall
+  // under `settings`' lighting, found by drawing them once per lighting: blocks of them are filled
+  // in by hand.
   struct LitColours {
     double ambient, sun, exposure;
     Eigen::Vector3d sun_direction;
-    std::array<uint8_t, 4> sky, ground;
+    std::array<uint8_t, 4> sky, ground, wall;
   };
   const LitColours& Colours(const RenderSettings& settings);
-  // Rows [first, last) of the colour buffer set to `rgba`, at the cost of a memset.
-  void FillRows(int first, int last, const std::array<uint8_t, 4>& rgba);
+  // `rect` of the colour buffer set to `rgba`, at the cost of a memset.
+  void Fill(const PixelRect& rect, const std::array<uint8_t, 4>& rgba);
   // Draws the pinhole view and reads it back into `rgba`.
   void DrawPinhole(const Eigen::Isometry3d& optical_in_world, const RenderSettings& settings, uint8_t* rgba);
   bool CheckGl(const char* what, std::string* error);
@@ -404,15 +406,17 @@ bool OsMesaRenderer::Init(std::string* error) {
   glGenBuffers(1, &frame_vbo_);
   DescribeVertices(frame_vao_, frame_vbo_, {3, 3, 4, 4}, sizeof(FrameVertex));
   static_scene_ = StaticSceneMesh(arena_);
-  // The probe: a face of the ground's normal and colour over the whole view, given in clip
-  // coordinates (drawn with an identity world_to_clip).
+  // The probe: a face of the ground's normal and colour and one of the façade's over the whole
+  // view, given in clip coordinates (drawn with an identity world_to_clip).
   glGenVertexArrays(1, &probe_vao_);
   glGenBuffers(1, &probe_vbo_);
   DescribeVertices(probe_vao_, probe_vbo_, {3, 3, 3}, sizeof(MeshVertex));
-  const Eigen::Vector3f ground = arena_.ground_colour.cast<float>();
   Mesh probe;
-  for (const Eigen::Vector2f& corner : {Eigen::Vector2f(-1, -1), Eigen::Vector2f(3, -1), Eigen::Vector2f(-1, 3)}) {
-    probe.push_back({{corner.x(), corner.y(), 0.5f}, {0, 0, 1}, {ground.x(), ground.y(), ground.z()}});
+  for (const auto& [normal, albedo] : {std::pair(Eigen::Vector3f::UnitZ().eval(), arena_.ground_colour.cast<float>().eval()),
+                                       std::pair((-Eigen::Vector3f::UnitX()).eval(), arena_.wall_colour.cast<float>().eval())}) {
+    for (const Eigen::Vector2f& corner : {Eigen::Vector2f(-1, -1), Eigen::Vector2f(3, -1), Eigen::Vector2f(-1, 3)}) {
+      probe.push_back({{corner.x(), corner.y(), 0.5f}, {normal.x(), normal.y(), normal.z()}, {albedo.x(), albedo.y(), albedo.z()}});
+    }
   }
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(probe.size() * sizeof(MeshVertex)), probe.data(), GL_STATIC_DRAW);
 
@@ -470,29 +474,32 @@ const OsMesaRenderer::LitColours& OsMesaRenderer::Colours(const RenderSettings& 
       colours_->sun_direction == s.sun_direction) {
     return *colours_;
   }
-  // Pixel (0, 0) cleared to the sky, pixel (1, 0) painted with the ground's face, read back.
+  // Pixel (0, 0) cleared to the sky, pixels (1, 0) and (2, 0) painted with the ground's and the
+  // wall's face, read back.
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glViewport(0, 0, map_.pinhole().width, map_.pinhole().height);
   ClearToSky(arena_, s);
   glClear(GL_COLOR_BUFFER_BIT);
   UseProgram(scene_program_, Eigen::Matrix4f::Identity(), s);
   glEnable(GL_SCISSOR_TEST);
-  glScissor(1, 0, 1, 1);
   glBindVertexArray(probe_vao_);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
+  for (int face = 0; face < 2; ++face) {
+    glScissor(1 + face, 0, 1, 1);
+    glDrawArrays(GL_TRIANGLES, 3 * face, 3);
+  }
   glDisable(GL_SCISSOR_TEST);
-  std::array<uint8_t, 8> pixels{};
-  glReadPixels(0, 0, 2, 1, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
-  colours_ = LitColours{s.ambient, s.sun, s.exposure, s.sun_direction, {}, {}};
+  std::array<uint8_t, 12> pixels{};
+  glReadPixels(0, 0, 3, 1, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+  colours_ = LitColours{s.ambient, s.sun, s.exposure, s.sun_direction, {}, {}, {}};
   std::copy(pixels.begin(), pixels.begin() + 4, colours_->sky.begin());
-  std::copy(pixels.begin() + 4, pixels.end(), colours_->ground.begin());
+  std::copy(pixels.begin() + 4, pixels.begin() + 8, colours_->ground.begin());
+  std::copy(pixels.begin() + 8, pixels.end(), colours_->wall.begin());
   return *colours_;
 }
 
-void OsMesaRenderer::FillRows(int first, int last, const std::array<uint8_t, 4>& rgba) {
-  if (last <= first) return;
-  clear_tex_sub_image_(colour_, 0, 0, first, 0, map_.pinhole().width, last - first, 1, GL_RGBA, GL_UNSIGNED_BYTE,
-                       rgba.data());
+void OsMesaRenderer::Fill(const PixelRect& r, const std::array<uint8_t, 4>& rgba) {
+  if (r.x1 <= r.x0 || r.y1 <= r.y0) return;
+  clear_tex_sub_image_(colour_, 0, r.x0, r.y0, 0, r.x1 - r.x0, r.y1 - r.y0, 1, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
 }
 
 void OsMesaRenderer::DrawVisibleGround(const Eigen::Isometry3d& optical_in_world) {
@@ -514,8 +521,16 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
       (OpticalToClip(p, kNear) * optical_in_world.inverse(Eigen::Isometry).matrix()).cast<float>();
 
   const bool depth = distractor_vertices_ > 0;
-  // Without depth, the rows that see only the ground are filled with its colour and the rest with
-  // the sky's; the ground is then drawn only outside them. With depth, the sky is a clear.
+  const Eigen::Vector3d camera = optical_in_world.translation();
+  const double focal = std::min(p.fx, p.fy);
+  const auto landmarks = arena_.Landmarks();
+  const std::array<double, 2> margins = {RingMargin(*landmarks[0], camera, focal), RingMargin(*landmarks[1], camera, focal)};
+  const std::optional<std::vector<PixelBox>> interior =
+      depth ? std::nullopt : InteriorBoxes(arena_, p, optical_in_world);
+  // Without depth, what sees only the façade's wall (near it) or only the ground is filled with
+  // that colour, the rest with the sky's, and the scene is drawn only where it is not: in `clip`,
+  // and the ground outside `ground_rows`. With depth, the sky is a clear.
+  PixelBox clip{0, 0, p.width, p.height};
   RowSpan ground_rows;
   if (depth) {
     glBindFramebuffer(GL_FRAMEBUFFER, depth_fbo_);
@@ -524,42 +539,54 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   } else {
     const LitColours& lit = Colours(s);
-    const Eigen::Vector2d half = arena_.ground_size / 2;
-    ground_rows = GroundRows(p, optical_in_world, kNear, arena_.ground_centre - half, arena_.ground_centre + half);
-    FillRows(0, ground_rows.first, lit.sky);
-    FillRows(ground_rows.first, ground_rows.last, lit.ground);
-    FillRows(ground_rows.last, p.height, lit.sky);
+    const std::optional<PixelRect> busy =
+        interior ? FacadeBusyBox(arena_, p, optical_in_world, kNear, margins) : std::nullopt;
+    if (busy) {
+      const PixelRect& b = *busy;
+      for (const PixelRect& wall : {PixelRect{0, 0, p.width, b.y0}, PixelRect{0, b.y1, p.width, p.height},
+                                    PixelRect{0, b.y0, b.x0, b.y1}, PixelRect{b.x1, b.y0, p.width, b.y1}}) {
+        Fill(wall, lit.wall);
+      }
+      Fill(b, lit.sky);
+      clip = {b.x0, b.y0, std::max(b.x1 - b.x0, 0), std::max(b.y1 - b.y0, 0)};
+    } else {
+      const Eigen::Vector2d half = arena_.ground_size / 2;
+      ground_rows = GroundRows(p, optical_in_world, kNear, arena_.ground_centre - half, arena_.ground_centre + half);
+      Fill({0, 0, p.width, ground_rows.first}, lit.sky);
+      Fill({0, ground_rows.first, p.width, ground_rows.last}, lit.ground);
+      Fill({0, ground_rows.last, p.width, p.height}, lit.sky);
+    }
     glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
     glViewport(0, 0, p.width, p.height);
+    glEnable(GL_SCISSOR_TEST);
   }
+  auto scissor = [&clip](const PixelBox& b) {  // `b` within `clip`
+    const GLint x0 = std::max(b.x, clip.x), y0 = std::max(b.y, clip.y);
+    const GLint x1 = std::min(b.x + b.width, clip.x + clip.width), y1 = std::min(b.y + b.height, clip.y + clip.height);
+    glScissor(x0, y0, std::max(x1 - x0, 0), std::max(y1 - y0, 0));
+  };
   UseProgram(scene_program_, world_to_clip, s);
   glBindVertexArray(scene_vao_);
-  const std::optional<std::vector<PixelBox>> interior =
-      depth ? std::nullopt : InteriorBoxes(arena_, p, optical_in_world);
   if (depth) glEnable(GL_DEPTH_TEST);
   if (!interior) {
+    scissor(clip);
     glDrawArrays(GL_TRIANGLES, 0, static_vertices_);
   } else {
-    glEnable(GL_SCISSOR_TEST);
     for (const RowSpan& rows : {RowSpan{0, ground_rows.first}, RowSpan{ground_rows.last, p.height}}) {
       if (rows.last <= rows.first) continue;
-      glScissor(0, rows.first, p.width, rows.last - rows.first);
+      scissor({0, rows.first, p.width, rows.last - rows.first});
       DrawVisibleGround(optical_in_world);
     }
     for (const PixelBox& b : *interior) {
-      glScissor(b.x, b.y, b.width, b.height);
+      scissor(b);
       glDrawArrays(GL_TRIANGLES, interior_begin_, interior_end_ - interior_begin_);
     }
-    glDisable(GL_SCISSOR_TEST);
+    scissor(clip);
     glDrawArrays(GL_TRIANGLES, interior_end_, static_vertices_ - interior_end_);
   }
 
   // The frames over the wall: blended by coverage, neither testing nor writing depth.
-  const Eigen::Vector3d camera = optical_in_world.translation();
-  const double focal = std::min(p.fx, p.fy);
-  const auto landmarks = arena_.Landmarks();
-  const std::vector<FrameVertex> ring =
-      FrameRingMesh(arena_, {RingMargin(*landmarks[0], camera, focal), RingMargin(*landmarks[1], camera, focal)});
+  const std::vector<FrameVertex> ring = FrameRingMesh(arena_, margins);
   glBindBuffer(GL_ARRAY_BUFFER, frame_vbo_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ring.size() * sizeof(FrameVertex)), ring.data(), GL_STREAM_DRAW);
   UseProgram(frame_program_, world_to_clip, s);
@@ -568,6 +595,7 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
   glDisable(GL_DEPTH_TEST);
   glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(ring.size()));
   glDisable(GL_BLEND);
+  glDisable(GL_SCISSOR_TEST);
   if (depth) {
     glEnable(GL_DEPTH_TEST);
     UseProgram(scene_program_, world_to_clip, s);

@@ -1,12 +1,12 @@
-// GroundCellHidden and GroundRows: the ground cells the painter's order may leave out and the rows
-// it may fill as a block, checked against sight lines (the images' equality with the depth-buffered
-// path is PaintersOrderDrawsWhatTheDepthBufferDraws).
+// GroundCellHidden, GroundRows and FacadeBusyBox: the ground cells the painter's order may leave
+// out and the rows and boxes it may fill as blocks, checked against sight lines (the images'
+// equality with the depth-buffered path is PaintersOrderDrawsWhatTheDepthBufferDraws).
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "imav_sim/render/distortion_map.h"
-#include "imav_sim/render/ground_visibility.h"
+#include "imav_sim/render/view_regions.h"
 #include "render_test_util.h"
 
 namespace imav::sim {
@@ -14,7 +14,7 @@ namespace {
 
 constexpr double kNear = 0.02;
 
-class GroundVisibilityTest : public ::testing::Test {
+class ViewRegionsTest : public ::testing::Test {
  protected:
   void SetUp() override {
     std::string error;
@@ -42,7 +42,7 @@ class GroundVisibilityTest : public ::testing::Test {
   DistortionMap map_;
 };
 
-TEST_F(GroundVisibilityTest, TheGroundBehindTheHouseIsHiddenFromInFront) {
+TEST_F(ViewRegionsTest, TheGroundBehindTheHouseIsHiddenFromInFront) {
   const Box& h = m_.arena.house;
   const Eigen::Vector2d behind_lo(h.max.x(), h.min.y()), behind_hi(h.max.x() + 20.0, h.max.y());
   // From the take-off point and from 2 m in front of the window, below the roof.
@@ -55,7 +55,7 @@ TEST_F(GroundVisibilityTest, TheGroundBehindTheHouseIsHiddenFromInFront) {
   EXPECT_TRUE(Hidden(test::OpticalInWorld(m_, 13.0, 10.0, 1.0, -90.0), side_lo, side_hi));
 }
 
-TEST_F(GroundVisibilityTest, TheGroundInFrontAndBesideIsDrawn) {
+TEST_F(ViewRegionsTest, TheGroundInFrontAndBesideIsDrawn) {
   const Box& h = m_.arena.house;
   const Eigen::Isometry3d takeoff = test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0);
   EXPECT_FALSE(Hidden(takeoff, {-20.0, h.min.y()}, {h.min.x(), h.max.y()}));
@@ -64,7 +64,7 @@ TEST_F(GroundVisibilityTest, TheGroundInFrontAndBesideIsDrawn) {
   EXPECT_TRUE(Hidden(test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 180.0), {2.0, -5.0}, {8.0, 5.0}));
 }
 
-TEST_F(GroundVisibilityTest, NoPointOfAHiddenCellIsInSight) {
+TEST_F(ViewRegionsTest, NoPointOfAHiddenCellIsInSight) {
   // Random poses around the house and random cells; every cell called hidden is checked at
   // sampled points, each of which must be out of view or behind the house.
   std::mt19937_64 rng(3);
@@ -90,7 +90,7 @@ TEST_F(GroundVisibilityTest, NoPointOfAHiddenCellIsInSight) {
   EXPECT_GT(hidden, 40) << "too few hidden cells to test";
 }
 
-TEST_F(GroundVisibilityTest, GroundRowsAreTheRowsBelowTheHorizon) {
+TEST_F(ViewRegionsTest, GroundRowsAreTheRowsBelowTheHorizon) {
   const Eigen::Vector2d half = m_.arena.ground_size / 2;
   const Eigen::Vector2d lo = m_.arena.ground_centre - half, hi = m_.arena.ground_centre + half;
   const PinholeView& v = map_.pinhole();
@@ -110,7 +110,7 @@ TEST_F(GroundVisibilityTest, GroundRowsAreTheRowsBelowTheHorizon) {
   EXPECT_EQ(down.last, v.height);
 }
 
-TEST_F(GroundVisibilityTest, EveryPixelOfTheGroundRowsSeesTheGround) {
+TEST_F(ViewRegionsTest, EveryPixelOfTheGroundRowsSeesTheGround) {
   // Random poses, rolled and pitched; every pixel of the rows returned must look at the ground
   // rectangle beyond the near plane.
   const Eigen::Vector2d half = m_.arena.ground_size / 2;
@@ -138,6 +138,67 @@ TEST_F(GroundVisibilityTest, EveryPixelOfTheGroundRowsSeesTheGround) {
     }
   }
   EXPECT_GT(rows, 10000) << "too few ground rows to test";
+}
+
+TEST_F(ViewRegionsTest, NearTheFacadeOnlyTheFramesNeedDrawing) {
+  const PinholeView& v = map_.pinhole();
+  const std::array<double, 2> margins = {0.02, 0.02};
+  // 2 m before the window, squarely: a box around the window's frame, the door out of view.
+  const std::optional<PixelRect> near = FacadeBusyBox(m_.arena, v, test::OpticalInWorld(m_, 8.0, -1.5, 1.5, 0.0), kNear, margins);
+  ASSERT_TRUE(near.has_value());
+  // The frame's outer width plus both margins, seen from the camera 0.21 m ahead of the body.
+  const auto& corners = m_.arena.window.outer_corners;
+  const double frame_px = v.fx * (corners[kTopLeft].y() - corners[kTopRight].y() + 2 * 0.02) / (2.0 - 0.21);
+  EXPECT_NEAR(near->x1 - near->x0, frame_px, 0.05 * frame_px);
+  EXPECT_NEAR(near->y1 - near->y0, frame_px, 0.05 * frame_px);
+  // From the take-off point the view sees more than the wall; so it does from behind the façade.
+  EXPECT_FALSE(FacadeBusyBox(m_.arena, v, test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0), kNear, margins));
+  EXPECT_FALSE(FacadeBusyBox(m_.arena, v, test::OpticalInWorld(m_, 12.0, -1.5, 1.5, 180.0), kNear, margins));
+  // Facing the wall between the two openings, 1 m off: nothing to draw.
+  const std::optional<PixelRect> blank = FacadeBusyBox(m_.arena, v, test::OpticalInWorld(m_, 8.8, 0.25, 2.2, 0.0), kNear, margins);
+  ASSERT_TRUE(blank.has_value());
+  EXPECT_TRUE(blank->x1 <= blank->x0 || blank->y1 <= blank->y0);
+}
+
+TEST_F(ViewRegionsTest, OutsideTheBusyBoxTheViewSeesOnlyTheWall) {
+  // Random poses 0.3-4 m before the façade, turned, pitched and rolled; every pixel outside the box
+  // must look at the wall, off every frame grown by its margin.
+  const PinholeView& v = map_.pinhole();
+  const Box& h = m_.arena.house;
+  const double x = m_.arena.FacadeX();
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int boxes = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Eigen::Isometry3d pose = test::OpticalInWorld(m_, x - 0.5 - 3.7 * unit(rng), h.min.y() + 8 * unit(rng),
+                                                        0.3 + 2.4 * unit(rng), 50 * (unit(rng) - 0.5),
+                                                        40 * (unit(rng) - 0.5), 40 * (unit(rng) - 0.5));
+    const std::array<double, 2> margins = {0.05 * unit(rng), 0.05 * unit(rng)};
+    const std::optional<PixelRect> busy = FacadeBusyBox(m_.arena, v, pose, kNear, margins);
+    if (!busy) continue;
+    ++boxes;
+    for (int row = 0; row < v.height; row += 3) {
+      for (int col = 0; col < v.width; col += 3) {
+        if (col >= busy->x0 && col < busy->x1 && row >= busy->y0 && row < busy->y1) continue;
+        const Eigen::Vector3d ray =
+            pose.linear() * Eigen::Vector3d((col - v.cx) / v.fx, (v.height - 1 - row - v.cy) / v.fy, 1);
+        ASSERT_GT(ray.x(), 0) << "trial " << trial;
+        const Eigen::Vector3d hit = pose.translation() + ray * ((x - pose.translation().x()) / ray.x());
+        ASSERT_TRUE(hit.y() > h.min.y() && hit.y() < h.max.y() && hit.z() > h.min.z() && hit.z() < h.max.z())
+            << "trial " << trial << " pixel " << col << "," << row << " sees " << hit.transpose();
+        const auto landmarks = m_.arena.Landmarks();
+        for (size_t k = 0; k < landmarks.size(); ++k) {
+          const Landmark& lm = *landmarks[k];
+          const bool on_frame = hit.y() > lm.outer_corners[kTopRight].y() - margins[k] &&
+                                hit.y() < lm.outer_corners[kTopLeft].y() + margins[k] &&
+                                hit.z() > lm.outer_corners[kBottomLeft].z() - margins[k] &&
+                                hit.z() < lm.outer_corners[kTopLeft].z() + margins[k];
+          ASSERT_FALSE(on_frame) << "trial " << trial << " pixel " << col << "," << row << " sees frame " << k;
+        }
+      }
+    }
+  }
+  EXPECT_GT(boxes, 40) << "too few views of the wall alone to test";
 }
 
 }  // namespace

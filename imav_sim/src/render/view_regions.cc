@@ -1,4 +1,4 @@
-#include "imav_sim/render/ground_visibility.h"
+#include "imav_sim/render/view_regions.h"
 
 #include <algorithm>
 #include <vector>
@@ -111,6 +111,61 @@ RowSpan GroundRows(const PinholeView& view, const Eigen::Isometry3d& optical_in_
   if (span.last < view.height) --span.last;
   if (span.last <= span.first) return {};
   return span;
+}
+
+std::optional<PixelRect> FacadeBusyBox(const Arena& arena, const PinholeView& view,
+                                       const Eigen::Isometry3d& optical_in_world, double near,
+                                       const std::array<double, 2>& margins) {
+  const Vector3d camera = optical_in_world.translation();
+  const double x = arena.FacadeX();
+  const Box& h = arena.house;
+  if (camera.x() >= x) return std::nullopt;
+  // The view's corners, a pixel beyond its outer pixel centres, must see the wall: the rays that
+  // do form a convex set, so then every pixel's does.
+  for (const Eigen::Vector2d& corner : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(view.width, -1),
+                                        Eigen::Vector2d(view.width, view.height), Eigen::Vector2d(-1, view.height)}) {
+    const Vector3d ray =
+        optical_in_world.linear() * Vector3d((corner.x() - view.cx) / view.fx, (corner.y() - view.cy) / view.fy, 1.0);
+    if (ray.x() <= 0) return std::nullopt;
+    const double t = (x - camera.x()) / ray.x();  // the depth in the optical frame, the ray's z being 1
+    const Vector3d hit = camera + t * ray;
+    if (t < 2 * near || hit.y() < h.min.y() + kShrink || hit.y() > h.max.y() - kShrink ||
+        hit.z() < h.min.z() + kShrink || hit.z() > h.max.z() - kShrink) {
+      return std::nullopt;
+    }
+  }
+  const Eigen::Isometry3d world_to_optical = optical_in_world.inverse(Eigen::Isometry);
+  PixelRect busy;  // the union of the frames' boxes in view
+  const auto landmarks = arena.Landmarks();
+  for (size_t k = 0; k < landmarks.size(); ++k) {
+    const Landmark& lm = *landmarks[k];
+    const double m = std::max(margins[k], 0.0);
+    const double y0 = lm.outer_corners[kTopRight].y() - m, y1 = lm.outer_corners[kTopLeft].y() + m;
+    const double z0 = lm.outer_corners[kBottomLeft].z() - m, z1 = lm.outer_corners[kTopLeft].z() + m;
+    double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+    for (const double y : {y0, y1}) {
+      for (const double z : {z0, z1}) {
+        const Vector3d c = world_to_optical * Vector3d(x, y, z);
+        if (c.z() <= near) return std::nullopt;
+        // GL window coordinates: x = u + 0.5, y from the bottom = height - 0.5 - v.
+        const double wx = view.fx * c.x() / c.z() + view.cx + 0.5;
+        const double wy = view.height - 0.5 - (view.fy * c.y() / c.z() + view.cy);
+        lo_x = std::min(lo_x, wx), hi_x = std::max(hi_x, wx), lo_y = std::min(lo_y, wy), hi_y = std::max(hi_y, wy);
+      }
+    }
+    // Fragments are the pixels whose centres the frame covers; two pixels to spare.
+    const PixelRect box{static_cast<int>(std::clamp(std::floor(lo_x) - 2, 0.0, double(view.width))),
+                        static_cast<int>(std::clamp(std::floor(lo_y) - 2, 0.0, double(view.height))),
+                        static_cast<int>(std::clamp(std::ceil(hi_x) + 2, 0.0, double(view.width))),
+                        static_cast<int>(std::clamp(std::ceil(hi_y) + 2, 0.0, double(view.height)))};
+    if (box.x1 <= box.x0 || box.y1 <= box.y0) continue;  // out of view
+    if (busy.x1 <= busy.x0) {
+      busy = box;
+    } else {
+      busy = {std::min(busy.x0, box.x0), std::min(busy.y0, box.y0), std::max(busy.x1, box.x1), std::max(busy.y1, box.y1)};
+    }
+  }
+  return busy;
 }
 
 }  // namespace imav::sim

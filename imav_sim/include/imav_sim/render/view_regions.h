@@ -1,0 +1,54 @@
+// Regions of the view the painter's order can leave out or fill as blocks, for it paints the
+// ground first and everything else over it:
+// - the ground cells the house hides wherever the view can show them (near the façade, half a
+//   frame's fill) can be left out;
+// - the rows that see nothing but the ground plane (up to half of every frame), and near the
+//   façade everything around its openings that sees nothing but its wall, can be filled with
+//   that surface's colour as a block instead of being rasterised.
+// Either way the image stays the same to the bit.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <optional>
+
+#include "imav_common/arena.h"
+#include "imav_sim/render/distortion_map.h"
+
+namespace imav::sim {
+
+// Whether every point of the ground rectangle [lo, hi] (on z = 0) that `view` can show, from
+// `optical_in_world` with clipping at `near` metres, lies behind `hull` as seen from the camera. The
+// hull is taken 1 cm smaller on every side, so that the rasteriser's rounding at its silhouette
+// (far below a pixel) cannot uncover a left-out piece. Valid only with the camera outside the hull
+// and for a hull drawn whole, its openings filled by what lies behind them.
+bool GroundCellHidden(const Box& hull, const PinholeView& view, const Eigen::Isometry3d& optical_in_world, double near,
+                      const Eigen::Vector2d& lo, const Eigen::Vector2d& hi);
+
+// The pinhole view's rows, as GL window rows (0 at the bottom), whose every pixel looks at the
+// ground plane z = 0 inside the rectangle [lo, hi] (1 cm smaller) at least 2 `near` ahead of the
+// camera: [first, last), empty when first == last. A row of margin is left out where the span ends
+// inside the view.
+struct RowSpan {
+  int first = 0, last = 0;
+};
+RowSpan GroundRows(const PinholeView& view, const Eigen::Isometry3d& optical_in_world, double near,
+                   const Eigen::Vector2d& lo, const Eigen::Vector2d& hi);
+
+// GL window pixels [x0, x1) x [y0, y1), rows from the bottom; empty when x1 <= x0 or y1 <= y0.
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+// When every pixel of the view looks at the façade's wall plane from in front of it, inside the
+// house's façade rectangle (1 cm smaller) and at least 2 `near` ahead: the box outside which the
+// view sees nothing but the wall, the door's and the window's frames grown by margins[i] metres
+// (Arena::Landmarks() order; their openings lie inside) with two pixels to spare, clipped to the
+// view (empty if none is in it). nullopt when the view sees more than the façade, or a frame
+// reaches behind the camera. Nothing but the frames can stand in front of the wall seen from in
+// front of it: the caller must not draw distractors.
+std::optional<PixelRect> FacadeBusyBox(const Arena& arena, const PinholeView& view,
+                                       const Eigen::Isometry3d& optical_in_world, double near,
+                                       const std::array<double, 2>& margins);
+
+}  // namespace imav::sim
