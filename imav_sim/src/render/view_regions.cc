@@ -1,6 +1,7 @@
 #include "imav_sim/render/view_regions.h"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace imav::sim {
@@ -8,7 +9,7 @@ namespace {
 
 using Eigen::Vector3d;
 
-constexpr double kShrink = 0.01;     // metres: the hull's margin (0.1 px at 60 m)
+constexpr double kShrink = 0.01;     // metres every surface is taken smaller by: 0.1 px at 60 m
 constexpr double kViewMargin = 2.0;  // pixels beyond the view's outer pixel centres
 
 // A half-space n . p + d >= 0.
