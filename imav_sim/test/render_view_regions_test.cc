@@ -1,8 +1,9 @@
-// GroundCellHidden, GroundRows and FacadeBusyBox: the ground cells the painter's order may leave
-// out and the rows and boxes it may fill as blocks, checked against sight lines (the images'
+// GroundCellHidden, GroundRows, FacadeRows and FrameBoxes: the ground cells the painter's order
+// may leave out and the rows it may fill as blocks, checked against sight lines (the images'
 // equality with the depth-buffered path is PaintersOrderDrawsWhatTheDepthBufferDraws).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "imav_sim/render/distortion_map.h"
@@ -143,43 +144,57 @@ TEST_F(ViewRegionsTest, EveryPixelOfTheGroundRowsSeesTheGround) {
 TEST_F(ViewRegionsTest, NearTheFacadeOnlyTheFramesNeedDrawing) {
   const PinholeView& v = map_.pinhole();
   const std::array<double, 2> margins = {0.02, 0.02};
-  // 2 m before the window, squarely: a box around the window's frame, the door out of view.
-  const std::optional<PixelRect> near = FacadeBusyBox(m_.arena, v, test::OpticalInWorld(m_, 8.0, -1.5, 1.5, 0.0), kNear, margins);
-  ASSERT_TRUE(near.has_value());
+  // 2 m before the window, squarely: every row sees the wall, and the window's frame is the one box.
+  const Eigen::Isometry3d near = test::OpticalInWorld(m_, 8.0, -1.5, 1.5, 0.0);
+  const RowSpan rows = FacadeRows(m_.arena, v, near, kNear);
+  EXPECT_EQ(rows.first, 0);
+  EXPECT_EQ(rows.last, v.height);
+  const std::optional<std::vector<PixelRect>> boxes = FrameBoxes(m_.arena, v, near, kNear, margins);
+  ASSERT_TRUE(boxes.has_value());
+  ASSERT_EQ(boxes->size(), 1u);
   // The frame's outer width plus both margins, seen from the camera 0.21 m ahead of the body.
   const auto& corners = m_.arena.window.outer_corners;
   const double frame_px = v.fx * (corners[kTopLeft].y() - corners[kTopRight].y() + 2 * 0.02) / (2.0 - 0.21);
-  EXPECT_NEAR(near->x1 - near->x0, frame_px, 0.05 * frame_px);
-  EXPECT_NEAR(near->y1 - near->y0, frame_px, 0.05 * frame_px);
-  // From the take-off point the view sees more than the wall; so it does from behind the façade.
-  EXPECT_FALSE(FacadeBusyBox(m_.arena, v, test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0), kNear, margins));
-  EXPECT_FALSE(FacadeBusyBox(m_.arena, v, test::OpticalInWorld(m_, 12.0, -1.5, 1.5, 180.0), kNear, margins));
-  // Facing the wall between the two openings, 1 m off: nothing to draw.
-  const std::optional<PixelRect> blank = FacadeBusyBox(m_.arena, v, test::OpticalInWorld(m_, 8.8, 0.25, 2.2, 0.0), kNear, margins);
-  ASSERT_TRUE(blank.has_value());
-  EXPECT_TRUE(blank->x1 <= blank->x0 || blank->y1 <= blank->y0);
+  EXPECT_NEAR((*boxes)[0].x1 - (*boxes)[0].x0, frame_px, 0.05 * frame_px);
+  EXPECT_NEAR((*boxes)[0].y1 - (*boxes)[0].y0, frame_px, 0.05 * frame_px);
+  // From the take-off point the façade is narrower than the view, and both frames are in it.
+  const Eigen::Isometry3d takeoff = test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0);
+  EXPECT_EQ(FacadeRows(m_.arena, v, takeoff, kNear).last, FacadeRows(m_.arena, v, takeoff, kNear).first);
+  EXPECT_EQ(FrameBoxes(m_.arena, v, takeoff, kNear, margins)->size(), 2u);
+  // 5 m off the façade's middle, where it spans the view's width: a band of rows.
+  const RowSpan band = FacadeRows(m_.arena, v, test::OpticalInWorld(m_, 5.0, 0.25, 1.5, 0.0), kNear);
+  EXPECT_GT(band.last - band.first, v.height / 2);
+  EXPECT_LT(band.last - band.first, v.height);
+  // From behind the façade none.
+  const RowSpan behind = FacadeRows(m_.arena, v, test::OpticalInWorld(m_, 12.0, -1.5, 1.5, 180.0), kNear);
+  EXPECT_EQ(behind.last, behind.first);
 }
 
-TEST_F(ViewRegionsTest, OutsideTheBusyBoxTheViewSeesOnlyTheWall) {
-  // Random poses 0.3-4 m before the façade, turned, pitched and rolled; every pixel outside the box
-  // must look at the wall, off every frame grown by its margin.
+TEST_F(ViewRegionsTest, TheFacadeRowsOutsideTheFrameBoxesSeeOnlyTheWall) {
+  // Random poses 0.3-8 m before the façade, turned, pitched and rolled; every pixel of the façade's
+  // rows outside the boxes must look at the wall, off every frame grown by its margin.
   const PinholeView& v = map_.pinhole();
   const Box& h = m_.arena.house;
   const double x = m_.arena.FacadeX();
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  int boxes = 0;
+  int views = 0;
   for (int trial = 0; trial < 400; ++trial) {
-    const Eigen::Isometry3d pose = test::OpticalInWorld(m_, x - 0.5 - 3.7 * unit(rng), h.min.y() + 8 * unit(rng),
+    const Eigen::Isometry3d pose = test::OpticalInWorld(m_, x - 0.5 - 7.7 * unit(rng), h.min.y() + 8 * unit(rng),
                                                         0.3 + 2.4 * unit(rng), 50 * (unit(rng) - 0.5),
                                                         40 * (unit(rng) - 0.5), 40 * (unit(rng) - 0.5));
     const std::array<double, 2> margins = {0.05 * unit(rng), 0.05 * unit(rng)};
-    const std::optional<PixelRect> busy = FacadeBusyBox(m_.arena, v, pose, kNear, margins);
-    if (!busy) continue;
-    ++boxes;
-    for (int row = 0; row < v.height; row += 3) {
+    const std::optional<std::vector<PixelRect>> boxes = FrameBoxes(m_.arena, v, pose, kNear, margins);
+    const RowSpan rows = FacadeRows(m_.arena, v, pose, kNear);
+    if (!boxes || rows.last <= rows.first) continue;
+    ++views;
+    for (int row = rows.first; row < rows.last; row += 2) {
       for (int col = 0; col < v.width; col += 3) {
-        if (col >= busy->x0 && col < busy->x1 && row >= busy->y0 && row < busy->y1) continue;
+        if (std::any_of(boxes->begin(), boxes->end(), [&](const PixelRect& b) {
+              return col >= b.x0 && col < b.x1 && row >= b.y0 && row < b.y1;
+            })) {
+          continue;
+        }
         const Eigen::Vector3d ray =
             pose.linear() * Eigen::Vector3d((col - v.cx) / v.fx, (v.height - 1 - row - v.cy) / v.fy, 1);
         ASSERT_GT(ray.x(), 0) << "trial " << trial;
@@ -198,7 +213,7 @@ TEST_F(ViewRegionsTest, OutsideTheBusyBoxTheViewSeesOnlyTheWall) {
       }
     }
   }
-  EXPECT_GT(boxes, 40) << "too few views of the wall alone to test";
+  EXPECT_GT(views, 60) << "too few views of the wall to test";
 }
 
 }  // namespace

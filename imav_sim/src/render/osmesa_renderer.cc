@@ -19,9 +19,10 @@
 // are most of llvmpipe's work near the house (the depth-buffered path draws it whole). For the same
 // reason the ground cells the house hides from the camera are left out (GroundCellHidden). What sees
 // a single plain surface is not rasterised at all but filled with its colour by glClearTexSubImage,
-// a memset: the rows that see nothing but the ground (GroundRows), up to half of a frame, and near
-// the façade everything around the frames' box (FacadeBusyBox), which sees nothing but the wall; the
-// rest is filled with the sky's colour (cheaper than llvmpipe's own clear). The bytes filled in are
+// a memset: the rows that see nothing but the ground (GroundRows), up to half of a frame, and those
+// that see nothing but the façade's wall (FacadeRows, all of them near it) outside the frames'
+// boxes (FrameBoxes); the rest is filled with the sky's colour (cheaper than llvmpipe's own clear)
+// and the scene drawn in it, box by box. The bytes filled in are
 // the ones llvmpipe writes for the sky, the ground and the wall under the frame's lighting, read
 // back from a probe drawn once per lighting, so the image is the same to the bit.
 #define GL_GLEXT_PROTOTYPES 1
@@ -315,6 +316,16 @@ class OsMesaRenderer final : public Renderer {
   const LitColours& Colours(const RenderSettings& settings);
   // `rect` of the colour buffer set to `rgba`, at the cost of a memset.
   void Fill(const PixelRect& rect, const std::array<uint8_t, 4>& rgba);
+  // Fills what the view sees of a single plain surface (view_regions.h) with its colour and the rest
+  // with the sky's, and says where the scene is still to be drawn: in `regions`, the ground cells
+  // only outside `ground_rows`. `interior_clipped`: the painter's order draws the interior only
+  // through the openings.
+  struct Plan {
+    std::vector<PixelBox> regions;
+    RowSpan ground_rows;
+  };
+  Plan FillPlainRegions(const Eigen::Isometry3d& optical_in_world, const RenderSettings& settings,
+                        bool interior_clipped, const std::array<double, 2>& margins);
   // Draws the pinhole view and reads it back into `rgba`.
   void DrawPinhole(const Eigen::Isometry3d& optical_in_world, const RenderSettings& settings, uint8_t* rgba);
   bool CheckGl(const char* what, std::string* error);
@@ -515,6 +526,46 @@ void OsMesaRenderer::DrawVisibleGround(const Eigen::Isometry3d& optical_in_world
   if (end > begin) glDrawArrays(GL_TRIANGLES, static_cast<GLint>(begin), static_cast<GLsizei>(end - begin));
 }
 
+OsMesaRenderer::Plan OsMesaRenderer::FillPlainRegions(const Eigen::Isometry3d& optical_in_world,
+                                                      const RenderSettings& s, bool interior_clipped,
+                                                      const std::array<double, 2>& margins) {
+  const PinholeView& p = map_.pinhole();
+  const LitColours& lit = Colours(s);
+  Plan plan;
+  const Eigen::Vector2d half = arena_.ground_size / 2;
+  plan.ground_rows = GroundRows(p, optical_in_world, kNear, arena_.ground_centre - half, arena_.ground_centre + half);
+  // The wall only where the interior is drawn through the openings alone (the frames' boxes hold them).
+  const std::optional<std::vector<PixelRect>> frames =
+      interior_clipped ? FrameBoxes(arena_, p, optical_in_world, kNear, margins) : std::nullopt;
+  RowSpan wall = frames ? FacadeRows(arena_, p, optical_in_world, kNear) : RowSpan{};
+  const RowSpan& ground = plan.ground_rows;
+  if (wall.first < ground.last && ground.first < wall.last) wall = {};  // no row sees only both
+  // Ground rows take its colour, wall rows the wall's but in the frames' boxes, the rest the sky's.
+  // The house can stand in front of the ground, so only the wall's rows are left out of `regions`.
+  std::array<std::pair<RowSpan, const std::array<uint8_t, 4>*>, 2> bands = {{{ground, &lit.ground}, {wall, &lit.wall}}};
+  std::sort(bands.begin(), bands.end(), [](const auto& a, const auto& b) { return a.first.first < b.first.first; });
+  int row = 0;  // bottom-up, each band its colour and the rows between them the sky's
+  for (const auto& [span, colour] : bands) {
+    if (span.last <= span.first) continue;
+    Fill({0, row, p.width, span.first}, lit.sky);
+    Fill({0, span.first, p.width, span.last}, *colour);
+    row = span.last;
+  }
+  Fill({0, row, p.width, p.height}, lit.sky);
+  if (wall.last > wall.first) {
+    for (const PixelRect& b : *frames) {
+      const PixelRect r{b.x0, std::max(b.y0, wall.first), b.x1, std::min(b.y1, wall.last)};
+      if (r.x1 <= r.x0 || r.y1 <= r.y0) continue;
+      Fill(r, lit.sky);
+      plan.regions.push_back({r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0});
+    }
+  }
+  for (const RowSpan& rows : {RowSpan{0, wall.first}, RowSpan{wall.last, p.height}}) {
+    if (rows.last > rows.first) plan.regions.push_back({0, rows.first, p.width, rows.last - rows.first});
+  }
+  return plan;
+}
+
 void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, const RenderSettings& s, uint8_t* rgba) {
   const PinholeView& p = map_.pinhole();
   const Eigen::Matrix4f world_to_clip =
@@ -527,74 +578,56 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
   const std::array<double, 2> margins = {RingMargin(*landmarks[0], camera, focal), RingMargin(*landmarks[1], camera, focal)};
   const std::optional<std::vector<PixelBox>> interior =
       depth ? std::nullopt : InteriorBoxes(arena_, p, optical_in_world);
-  // Without depth, what sees only the façade's wall (near it) or only the ground is filled with
-  // that colour, the rest with the sky's, and the scene is drawn only where it is not: in `clip`,
-  // and the ground outside `ground_rows`. With depth, the sky is a clear.
-  PixelBox clip{0, 0, p.width, p.height};
-  RowSpan ground_rows;
+  // Without depth, what sees a single plain surface is filled with its colour and the rest with the
+  // sky's, and the scene is drawn only in `regions`. With depth, the sky is a clear.
+  Plan plan{{{0, 0, p.width, p.height}}, {}};
   if (depth) {
     glBindFramebuffer(GL_FRAMEBUFFER, depth_fbo_);
     glViewport(0, 0, p.width, p.height);
     ClearToSky(arena_, s);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   } else {
-    const LitColours& lit = Colours(s);
-    const std::optional<PixelRect> busy =
-        interior ? FacadeBusyBox(arena_, p, optical_in_world, kNear, margins) : std::nullopt;
-    if (busy) {
-      const PixelRect& b = *busy;
-      for (const PixelRect& wall : {PixelRect{0, 0, p.width, b.y0}, PixelRect{0, b.y1, p.width, p.height},
-                                    PixelRect{0, b.y0, b.x0, b.y1}, PixelRect{b.x1, b.y0, p.width, b.y1}}) {
-        Fill(wall, lit.wall);
-      }
-      Fill(b, lit.sky);
-      clip = {b.x0, b.y0, std::max(b.x1 - b.x0, 0), std::max(b.y1 - b.y0, 0)};
-    } else {
-      const Eigen::Vector2d half = arena_.ground_size / 2;
-      ground_rows = GroundRows(p, optical_in_world, kNear, arena_.ground_centre - half, arena_.ground_centre + half);
-      Fill({0, 0, p.width, ground_rows.first}, lit.sky);
-      Fill({0, ground_rows.first, p.width, ground_rows.last}, lit.ground);
-      Fill({0, ground_rows.last, p.width, p.height}, lit.sky);
-    }
+    plan = FillPlainRegions(optical_in_world, s, interior.has_value(), margins);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
     glViewport(0, 0, p.width, p.height);
     glEnable(GL_SCISSOR_TEST);
   }
-  auto scissor = [&clip](const PixelBox& b) {  // `b` within `clip`
-    const GLint x0 = std::max(b.x, clip.x), y0 = std::max(b.y, clip.y);
-    const GLint x1 = std::min(b.x + b.width, clip.x + clip.width), y1 = std::min(b.y + b.height, clip.y + clip.height);
-    glScissor(x0, y0, std::max(x1 - x0, 0), std::max(y1 - y0, 0));
-  };
-  UseProgram(scene_program_, world_to_clip, s);
-  glBindVertexArray(scene_vao_);
-  if (depth) glEnable(GL_DEPTH_TEST);
-  if (!interior) {
-    scissor(clip);
-    glDrawArrays(GL_TRIANGLES, 0, static_vertices_);
-  } else {
-    for (const RowSpan& rows : {RowSpan{0, ground_rows.first}, RowSpan{ground_rows.last, p.height}}) {
-      if (rows.last <= rows.first) continue;
-      scissor({0, rows.first, p.width, rows.last - rows.first});
-      DrawVisibleGround(optical_in_world);
-    }
-    for (const PixelBox& b : *interior) {
-      scissor(b);
-      glDrawArrays(GL_TRIANGLES, interior_begin_, interior_end_ - interior_begin_);
-    }
-    scissor(clip);
-    glDrawArrays(GL_TRIANGLES, interior_end_, static_vertices_ - interior_end_);
-  }
-
-  // The frames over the wall: blended by coverage, neither testing nor writing depth.
   const std::vector<FrameVertex> ring = FrameRingMesh(arena_, margins);
   glBindBuffer(GL_ARRAY_BUFFER, frame_vbo_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ring.size() * sizeof(FrameVertex)), ring.data(), GL_STREAM_DRAW);
-  UseProgram(frame_program_, world_to_clip, s);
-  glBindVertexArray(frame_vao_);
-  glEnable(GL_BLEND);
-  glDisable(GL_DEPTH_TEST);
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(ring.size()));
-  glDisable(GL_BLEND);
+  for (const PixelBox& clip : plan.regions) {
+    auto scissor = [&clip](const PixelBox& b) {  // `b` within `clip`
+      const GLint x0 = std::max(b.x, clip.x), y0 = std::max(b.y, clip.y);
+      const GLint x1 = std::min(b.x + b.width, clip.x + clip.width), y1 = std::min(b.y + b.height, clip.y + clip.height);
+      glScissor(x0, y0, std::max(x1 - x0, 0), std::max(y1 - y0, 0));
+    };
+    UseProgram(scene_program_, world_to_clip, s);
+    glBindVertexArray(scene_vao_);
+    if (depth) glEnable(GL_DEPTH_TEST);
+    if (!interior) {
+      scissor(clip);
+      glDrawArrays(GL_TRIANGLES, 0, static_vertices_);
+    } else {
+      for (const RowSpan& rows : {RowSpan{0, plan.ground_rows.first}, RowSpan{plan.ground_rows.last, p.height}}) {
+        if (rows.last <= rows.first) continue;
+        scissor({0, rows.first, p.width, rows.last - rows.first});
+        DrawVisibleGround(optical_in_world);
+      }
+      for (const PixelBox& b : *interior) {
+        scissor(b);
+        glDrawArrays(GL_TRIANGLES, interior_begin_, interior_end_ - interior_begin_);
+      }
+      scissor(clip);
+      glDrawArrays(GL_TRIANGLES, interior_end_, static_vertices_ - interior_end_);
+    }
+    // The frames over the wall: blended by coverage, neither testing nor writing depth.
+    UseProgram(frame_program_, world_to_clip, s);
+    glBindVertexArray(frame_vao_);
+    glEnable(GL_BLEND);
+    glDisable(GL_DEPTH_TEST);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(ring.size()));
+    glDisable(GL_BLEND);
+  }
   glDisable(GL_SCISSOR_TEST);
   if (depth) {
     glEnable(GL_DEPTH_TEST);

@@ -48,6 +48,28 @@ bool SegmentMeetsBox(const Vector3d& from, const Vector3d& to, const Vector3d& l
   return true;
 }
 
+// The rows whose every pixel's ray satisfies `sees` (given the pixel), when those that do form a
+// convex set: a row does if its two ends, a pixel beyond the view on each side, do, and such rows
+// are consecutive. A row of margin is left out where the span ends inside the view.
+template <typename Sees>
+RowSpan RowsWhere(const PinholeView& view, const Eigen::Isometry3d& optical_in_world, const Sees& sees) {
+  const Eigen::Matrix3d rotation = optical_in_world.linear();
+  std::vector<bool> inside(static_cast<size_t>(view.height));
+  for (int row = 0; row < view.height; ++row) {
+    const double v = view.height - 1 - row;  // GL window row to pinhole pixel row
+    auto ray = [&](double u) { return Vector3d(rotation * Vector3d((u - view.cx) / view.fx, (v - view.cy) / view.fy, 1.0)); };
+    inside[static_cast<size_t>(row)] = sees(ray(-1.0)) && sees(ray(view.width));
+  }
+  const auto first = std::find(inside.begin(), inside.end(), true);
+  if (first == inside.end()) return {};
+  const auto last = std::find(first, inside.end(), false);
+  RowSpan span{static_cast<int>(first - inside.begin()), static_cast<int>(last - inside.begin())};
+  if (span.first > 0) ++span.first;
+  if (span.last < view.height) --span.last;
+  if (span.last <= span.first) return {};
+  return span;
+}
+
 }  // namespace
 
 bool GroundCellHidden(const Box& hull, const PinholeView& view, const Eigen::Isometry3d& optical_in_world, double near,
@@ -85,58 +107,36 @@ bool GroundCellHidden(const Box& hull, const PinholeView& view, const Eigen::Iso
 RowSpan GroundRows(const PinholeView& view, const Eigen::Isometry3d& optical_in_world, double near,
                    const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
   const Vector3d camera = optical_in_world.translation();
-  const Eigen::Matrix3d rotation = optical_in_world.linear();
   const Eigen::Vector2d inner_lo = lo.array() + kShrink, inner_hi = hi.array() - kShrink;
-  // Whether the pixel (u, v) sees the ground inside the rectangle: its ray, of depth 1 in the
-  // optical frame, reaches z = 0 at depth t.
-  auto sees_ground = [&](double u, double v) {
-    const Vector3d ray = rotation * Vector3d((u - view.cx) / view.fx, (v - view.cy) / view.fy, 1.0);
+  // A ray of depth 1 in the optical frame reaches z = 0 at depth t.
+  return RowsWhere(view, optical_in_world, [&](const Vector3d& ray) {
     if (ray.z() >= 0) return false;
     const double t = -camera.z() / ray.z();
     const Eigen::Vector2d hit = (camera + t * ray).head<2>();
     return t >= 2 * near && (hit.array() >= inner_lo.array()).all() && (hit.array() <= inner_hi.array()).all();
-  };
-  // The rays that reach the rectangle form a convex set, so a row does if its two ends (a pixel
-  // beyond the view on each side) do, and such rows are consecutive.
-  std::vector<bool> inside(static_cast<size_t>(view.height));
-  for (int row = 0; row < view.height; ++row) {
-    const double v = view.height - 1 - row;  // GL window row to pinhole pixel row
-    inside[static_cast<size_t>(row)] = sees_ground(-1.0, v) && sees_ground(view.width, v);
-  }
-  const auto first = std::find(inside.begin(), inside.end(), true);
-  if (first == inside.end()) return {};
-  const auto last = std::find(first, inside.end(), false);
-  // A row of margin where the span ends inside the view.
-  RowSpan span{static_cast<int>(first - inside.begin()), static_cast<int>(last - inside.begin())};
-  if (span.first > 0) ++span.first;
-  if (span.last < view.height) --span.last;
-  if (span.last <= span.first) return {};
-  return span;
+  });
 }
 
-std::optional<PixelRect> FacadeBusyBox(const Arena& arena, const PinholeView& view,
-                                       const Eigen::Isometry3d& optical_in_world, double near,
-                                       const std::array<double, 2>& margins) {
+RowSpan FacadeRows(const Arena& arena, const PinholeView& view, const Eigen::Isometry3d& optical_in_world, double near) {
   const Vector3d camera = optical_in_world.translation();
   const double x = arena.FacadeX();
   const Box& h = arena.house;
-  if (camera.x() >= x) return std::nullopt;
-  // The view's corners, a pixel beyond its outer pixel centres, must see the wall: the rays that
-  // do form a convex set, so then every pixel's does.
-  for (const Eigen::Vector2d& corner : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(view.width, -1),
-                                        Eigen::Vector2d(view.width, view.height), Eigen::Vector2d(-1, view.height)}) {
-    const Vector3d ray =
-        optical_in_world.linear() * Vector3d((corner.x() - view.cx) / view.fx, (corner.y() - view.cy) / view.fy, 1.0);
-    if (ray.x() <= 0) return std::nullopt;
-    const double t = (x - camera.x()) / ray.x();  // the depth in the optical frame, the ray's z being 1
+  if (camera.x() >= x) return {};
+  return RowsWhere(view, optical_in_world, [&](const Vector3d& ray) {
+    if (ray.x() <= 0) return false;
+    const double t = (x - camera.x()) / ray.x();
     const Vector3d hit = camera + t * ray;
-    if (t < 2 * near || hit.y() < h.min.y() + kShrink || hit.y() > h.max.y() - kShrink ||
-        hit.z() < h.min.z() + kShrink || hit.z() > h.max.z() - kShrink) {
-      return std::nullopt;
-    }
-  }
+    return t >= 2 * near && hit.y() > h.min.y() + kShrink && hit.y() < h.max.y() - kShrink &&
+           hit.z() > h.min.z() + kShrink && hit.z() < h.max.z() - kShrink;
+  });
+}
+
+std::optional<std::vector<PixelRect>> FrameBoxes(const Arena& arena, const PinholeView& view,
+                                                 const Eigen::Isometry3d& optical_in_world, double near,
+                                                 const std::array<double, 2>& margins) {
   const Eigen::Isometry3d world_to_optical = optical_in_world.inverse(Eigen::Isometry);
-  PixelRect busy;  // the union of the frames' boxes in view
+  const double x = arena.FacadeX();
+  std::vector<PixelRect> boxes;
   const auto landmarks = arena.Landmarks();
   for (size_t k = 0; k < landmarks.size(); ++k) {
     const Landmark& lm = *landmarks[k];
@@ -155,18 +155,23 @@ std::optional<PixelRect> FacadeBusyBox(const Arena& arena, const PinholeView& vi
       }
     }
     // Fragments are the pixels whose centres the frame covers; two pixels to spare.
-    const PixelRect box{static_cast<int>(std::clamp(std::floor(lo_x) - 2, 0.0, double(view.width))),
-                        static_cast<int>(std::clamp(std::floor(lo_y) - 2, 0.0, double(view.height))),
-                        static_cast<int>(std::clamp(std::ceil(hi_x) + 2, 0.0, double(view.width))),
-                        static_cast<int>(std::clamp(std::ceil(hi_y) + 2, 0.0, double(view.height)))};
+    PixelRect box{static_cast<int>(std::clamp(std::floor(lo_x) - 2, 0.0, double(view.width))),
+                  static_cast<int>(std::clamp(std::floor(lo_y) - 2, 0.0, double(view.height))),
+                  static_cast<int>(std::clamp(std::ceil(hi_x) + 2, 0.0, double(view.width))),
+                  static_cast<int>(std::clamp(std::ceil(hi_y) + 2, 0.0, double(view.height)))};
     if (box.x1 <= box.x0 || box.y1 <= box.y0) continue;  // out of view
-    if (busy.x1 <= busy.x0) {
-      busy = box;
-    } else {
-      busy = {std::min(busy.x0, box.x0), std::min(busy.y0, box.y0), std::max(busy.x1, box.x1), std::max(busy.y1, box.y1)};
+    for (auto other = boxes.begin(); other != boxes.end();) {
+      if (other->x0 < box.x1 && box.x0 < other->x1 && other->y0 < box.y1 && box.y0 < other->y1) {
+        box = {std::min(box.x0, other->x0), std::min(box.y0, other->y0), std::max(box.x1, other->x1),
+               std::max(box.y1, other->y1)};
+        other = boxes.erase(other);
+      } else {
+        ++other;
+      }
     }
+    boxes.push_back(box);
   }
-  return busy;
+  return boxes;
 }
 
 }  // namespace imav::sim

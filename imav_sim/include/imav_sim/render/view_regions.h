@@ -2,15 +2,18 @@
 // ground first and everything else over it:
 // - the ground cells the house hides wherever the view can show them (near the façade, half a
 //   frame's fill) can be left out;
-// - the rows that see nothing but the ground plane (up to half of every frame), and near the
-//   façade everything around its openings that sees nothing but its wall, can be filled with
-//   that surface's colour as a block instead of being rasterised.
+// - the rows whose every ray meets the ground (up to half of every frame) can be filled with its
+//   colour as a block instead of having it rasterised (the house, which may stand in front of it,
+//   is drawn over them);
+// - the rows that see nothing but the façade's wall outside the frames' boxes (all of the view
+//   near it) can be filled with the wall's colour and nothing drawn in them but in the boxes.
 // Either way the image stays the same to the bit.
 #pragma once
 
 #include <Eigen/Geometry>
 #include <array>
 #include <optional>
+#include <vector>
 
 #include "imav_common/arena.h"
 #include "imav_sim/render/distortion_map.h"
@@ -25,10 +28,10 @@ namespace imav::sim {
 bool GroundCellHidden(const Box& hull, const PinholeView& view, const Eigen::Isometry3d& optical_in_world, double near,
                       const Eigen::Vector2d& lo, const Eigen::Vector2d& hi);
 
-// The pinhole view's rows, as GL window rows (0 at the bottom), whose every pixel looks at the
+// The pinhole view's rows, as GL window rows (0 at the bottom), whose every pixel's ray meets the
 // ground plane z = 0 inside the rectangle [lo, hi] (1 cm smaller) at least 2 `near` ahead of the
-// camera: [first, last), empty when first == last. A row of margin is left out where the span ends
-// inside the view.
+// camera (whatever stands in front): [first, last), empty when first == last. A row of margin is
+// left out where the span ends inside the view.
 struct RowSpan {
   int first = 0, last = 0;
 };
@@ -40,15 +43,17 @@ struct PixelRect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
-// When every pixel of the view looks at the façade's wall plane from in front of it, inside the
-// house's façade rectangle (1 cm smaller) and at least 2 `near` ahead: the box outside which the
-// view sees nothing but the wall, the door's and the window's frames grown by margins[i] metres
-// (Arena::Landmarks() order; their openings lie inside) with two pixels to spare, clipped to the
-// view (empty if none is in it). nullopt when the view sees more than the façade, or a frame
-// reaches behind the camera. Nothing but the frames can stand in front of the wall seen from in
-// front of it: the caller must not draw distractors.
-std::optional<PixelRect> FacadeBusyBox(const Arena& arena, const PinholeView& view,
-                                       const Eigen::Isometry3d& optical_in_world, double near,
-                                       const std::array<double, 2>& margins);
+// The rows of the view (as GroundRows) whose every pixel looks at the façade's wall plane from in
+// front of it, inside the house's façade rectangle (1 cm smaller) and at least 2 `near` ahead. The
+// frames and openings on it lie inside FrameBoxes.
+RowSpan FacadeRows(const Arena& arena, const PinholeView& view, const Eigen::Isometry3d& optical_in_world, double near);
+
+// Per frame in view (Arena::Landmarks() order, the door's and the window's, their openings inside):
+// the box of GL window pixels the frame grown by margins[i] metres can colour, with two to spare,
+// clipped to the view; boxes that overlap are merged. nullopt when a frame reaches behind the
+// camera, where its image is unbounded.
+std::optional<std::vector<PixelRect>> FrameBoxes(const Arena& arena, const PinholeView& view,
+                                                 const Eigen::Isometry3d& optical_in_world, double near,
+                                                 const std::array<double, 2>& margins);
 
 }  // namespace imav::sim
