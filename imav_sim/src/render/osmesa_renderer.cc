@@ -531,15 +531,20 @@ OsMesaRenderer::Plan OsMesaRenderer::FillPlainRegions(const Eigen::Isometry3d& o
                                                       const std::array<double, 2>& margins) {
   const PinholeView& p = map_.pinhole();
   const LitColours& lit = Colours(s);
-  Plan plan;
   const Eigen::Vector2d half = arena_.ground_size / 2;
-  plan.ground_rows = GroundRows(p, optical_in_world, kNear, arena_.ground_centre - half, arena_.ground_centre + half);
+  RowSpan ground = GroundRows(p, optical_in_world, kNear, arena_.ground_centre - half, arena_.ground_centre + half);
   // The wall only where the interior is drawn through the openings alone (the frames' boxes hold them).
   const std::optional<std::vector<PixelRect>> frames =
       interior_clipped ? FrameBoxes(arena_, p, optical_in_world, kNear, margins) : std::nullopt;
-  RowSpan wall = frames ? FacadeRows(arena_, p, optical_in_world, kNear) : RowSpan{};
-  const RowSpan& ground = plan.ground_rows;
-  if (wall.first < ground.last && ground.first < wall.last) wall = {};  // no row sees only both
+  const RowSpan wall = frames ? FacadeRows(arena_, p, optical_in_world, kNear) : RowSpan{};
+  if (wall.first < wall.last && wall.first < ground.last && ground.first < wall.last) {
+    // A ray that meets the wall does so before it can reach the ground: the rows are the wall's.
+    const RowSpan below{ground.first, std::min(ground.last, wall.first)}, above{std::max(ground.first, wall.last), ground.last};
+    ground = below.last - below.first >= above.last - above.first ? below : above;
+    if (ground.last <= ground.first) ground = {};
+  }
+  Plan plan;
+  plan.ground_rows = ground;
   // Ground rows take its colour, wall rows the wall's but in the frames' boxes, the rest the sky's.
   // The house can stand in front of the ground, so only the wall's rows are left out of `regions`.
   std::array<std::pair<RowSpan, const std::array<uint8_t, 4>*>, 2> bands = {{{ground, &lit.ground}, {wall, &lit.wall}}};
