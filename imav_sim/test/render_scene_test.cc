@@ -207,6 +207,29 @@ TEST_F(RenderSceneTest, PaintersOrderDrawsWhatTheDepthBufferDraws) {
   }
 }
 
+TEST_F(RenderSceneTest, LightingChangesRefillWithTheRightColours) {
+  // The ground, the wall and the sky filled in as blocks take bytes found once per lighting. Going
+  // from one lighting to another (each parameter alone) and back must give each the image a fresh
+  // renderer gives it, from the take-off (ground rows) and near the façade (wall rows).
+  const RenderSettings a = test::NoiseFree();
+  std::vector<RenderSettings> others(4, a);
+  others[0].ambient = 0.35, others[1].sun = 0.25, others[2].exposure = 1.3;
+  others[3].sun_direction = Eigen::Vector3d(0.7, 0.3, -1.0);
+  for (const Eigen::Isometry3d& pose : {test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0), test::OpticalInWorld(m_, 8.0, -1.5, 1.5, 0.0)}) {
+    for (const RenderSettings& b : others) {
+      std::string error;
+      auto fresh = MakeOsMesaRenderer(m_.arena, m_.camera, &error);
+      ASSERT_TRUE(fresh) << error;
+      std::vector<uint8_t> fresh_b;
+      ASSERT_TRUE(fresh->Render(pose, pose, b, 1, &fresh_b, &error)) << error;
+      const Image first_a = Render(pose, a), then_b = Render(pose, b), again_a = Render(pose, a);
+      EXPECT_TRUE(first_a.rgb == again_a.rgb);
+      EXPECT_TRUE(then_b.rgb == fresh_b);
+      EXPECT_FALSE(first_a.rgb == then_b.rgb);
+    }
+  }
+}
+
 TEST_F(RenderSceneTest, ExposureScalesTheImageAndSaturates) {
   const Eigen::Isometry3d pose = test::OpticalInWorld(m_, 0.0, 0.0, 1.0, 0.0);
   RenderSettings s = test::NoiseFree();

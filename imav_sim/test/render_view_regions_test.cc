@@ -1,6 +1,7 @@
 // GroundCellHidden, GroundRows, FacadeRows and FrameBoxes: the ground cells the painter's order
-// may leave out and the rows it may fill as blocks, checked against sight lines (the images'
-// equality with the depth-buffered path is PaintersOrderDrawsWhatTheDepthBufferDraws).
+// may leave out and the rows it may fill as blocks, checked against sight lines. The rendered
+// images are compared with the depth-buffered path's in PaintersOrderDrawsWhatTheDepthBufferDraws
+// and across lightings in LightingChangesRefillWithTheRightColours (render_scene_test.cc).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,13 +25,17 @@ class ViewRegionsTest : public ::testing::Test {
   bool Hidden(const Eigen::Isometry3d& pose, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const {
     return GroundCellHidden(m_.arena.house, map_.pinhole(), pose, kNear, lo, hi);
   }
-  // Whether the view shows the ground point p with nothing of the house in front of it.
-  bool Visible(const Eigen::Isometry3d& pose, const Eigen::Vector3d& p) const {
+  // Whether the point p is within the view's pixels and beyond the near plane.
+  bool InView(const Eigen::Isometry3d& pose, const Eigen::Vector3d& p) const {
     const PinholeView& v = map_.pinhole();
     const Eigen::Vector3d c = pose.inverse(Eigen::Isometry) * p;
     if (c.z() < kNear) return false;
     const double u = v.fx * c.x() / c.z() + v.cx, w = v.fy * c.y() / c.z() + v.cy;
-    if (u < -0.5 || u > v.width - 0.5 || w < -0.5 || w > v.height - 0.5) return false;
+    return u >= -0.5 && u <= v.width - 0.5 && w >= -0.5 && w <= v.height - 0.5;
+  }
+  // Whether the view shows the ground point p with nothing of the house in front of it.
+  bool Visible(const Eigen::Isometry3d& pose, const Eigen::Vector3d& p) const {
+    if (!InView(pose, p)) return false;
     const Box& h = m_.arena.house;
     const Eigen::Vector3d from = pose.translation();
     for (int k = 1; k < 2000; ++k) {  // steps of at most 3 cm along a sight line of at most 60 m
@@ -66,29 +71,32 @@ TEST_F(ViewRegionsTest, TheGroundInFrontAndBesideIsDrawn) {
 }
 
 TEST_F(ViewRegionsTest, NoPointOfAHiddenCellIsInSight) {
-  // Random poses around the house and random cells; every cell called hidden is checked at
-  // sampled points, each of which must be out of view or behind the house.
+  // Random poses around the house (outside it, as the renderer asks) and random cells; every cell
+  // called hidden is checked at sampled points, each of which must be out of view or behind the
+  // house. Enough of them must be in view, so that the house's hiding is what is tested.
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const Box& h = m_.arena.house;
-  int hidden = 0, checked = 0;
-  for (int trial = 0; trial < 400; ++trial) {
+  int behind_house = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
     const double angle = 2 * M_PI * unit(rng), radius = 4.5 + 20.0 * unit(rng);
     const Eigen::Vector3d centre = (h.min + h.max) / 2;
     const Eigen::Isometry3d pose =
         test::OpticalInWorld(m_, centre.x() + radius * std::cos(angle), centre.y() + radius * std::sin(angle),
                              0.2 + 3.5 * unit(rng), 360.0 * unit(rng), 50.0 * (unit(rng) - 0.5), 30.0 * (unit(rng) - 0.5));
-    const Eigen::Vector2d a(centre.x() - 25 + 50 * unit(rng), centre.y() - 25 + 50 * unit(rng));
-    const Eigen::Vector2d b = a + Eigen::Vector2d(1.0 + 15 * unit(rng), 1.0 + 15 * unit(rng));
+    const Eigen::Vector3d camera = pose.translation();
+    if ((camera.array() > h.min.array() - 0.1).all() && (camera.array() < h.max.array() + 0.1).all()) continue;
+    // Cells near the house, where it hides some.
+    const Eigen::Vector2d a(centre.x() - 15 + 30 * unit(rng), centre.y() - 15 + 30 * unit(rng));
+    const Eigen::Vector2d b = a + Eigen::Vector2d(1.0 + 6 * unit(rng), 1.0 + 6 * unit(rng));
     if (!Hidden(pose, a, b)) continue;
-    ++hidden;
-    for (int i = 0; i < 200; ++i) {
+    for (int i = 0; i < 100; ++i) {
       const Eigen::Vector3d p(a.x() + (b.x() - a.x()) * unit(rng), a.y() + (b.y() - a.y()) * unit(rng), 0.0);
-      ++checked;
       ASSERT_FALSE(Visible(pose, p)) << "trial " << trial << " point " << p.transpose();
+      behind_house += InView(pose, p);
     }
   }
-  EXPECT_GT(hidden, 40) << "too few hidden cells to test";
+  EXPECT_GT(behind_house, 5000) << "too few points in view behind the house to test";
 }
 
 TEST_F(ViewRegionsTest, GroundRowsAreTheRowsBelowTheHorizon) {

@@ -317,9 +317,9 @@ class OsMesaRenderer final : public Renderer {
   // `rect` of the colour buffer set to `rgba`, at the cost of a memset.
   void Fill(const PixelRect& rect, const std::array<uint8_t, 4>& rgba);
   // Fills what the view sees of a single plain surface (view_regions.h) with its colour and the rest
-  // with the sky's, and says where the scene is still to be drawn: in `regions`, the ground cells
-  // only outside `ground_rows`. `interior_clipped`: the painter's order draws the interior only
-  // through the openings.
+  // with the sky's, and says where the scene is still to be drawn: in `regions`, and where the
+  // interior is clipped the ground cells only outside `ground_rows`. `interior_clipped`: the
+  // painter's order draws the interior only through the openings.
   struct Plan {
     std::vector<PixelBox> regions;
     RowSpan ground_rows;
@@ -399,10 +399,13 @@ bool OsMesaRenderer::Init(std::string* error) {
 
   const PinholeView& p = map_.pinhole();
   GLint max_size = 0;
+  GLint max_texture = 0;
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
+  max_size = std::min(max_size, max_texture);
   if (p.width > max_size || p.height > max_size) {
     SetError(error, "the pinhole view " + std::to_string(p.width) + "x" + std::to_string(p.height) +
-                        " exceeds the renderbuffer limit " + std::to_string(max_size));
+                        " exceeds the texture and renderbuffer limit " + std::to_string(max_size));
     return false;
   }
   if (!LinkProgram(kVertexShader, kFragmentShader, &scene_program_, error) ||
@@ -422,11 +425,21 @@ bool OsMesaRenderer::Init(std::string* error) {
   glGenVertexArrays(1, &probe_vao_);
   glGenBuffers(1, &probe_vbo_);
   DescribeVertices(probe_vao_, probe_vbo_, {3, 3, 3}, sizeof(MeshVertex));
+  // Their normals and albedos are copied from a ground cell's and a façade piece's own vertices.
+  const auto facade = std::find_if(static_scene_.vertices.begin() + static_cast<ptrdiff_t>(static_scene_.interior_end),
+                                   static_scene_.vertices.end(), [&](const MeshVertex& v) {
+                                     return v.normal[0] == -1.0f && v.position[0] == static_cast<float>(arena_.FacadeX());
+                                   });
+  if (static_scene_.ground.empty() || facade == static_scene_.vertices.end()) {
+    return SetError(error, "the arena has no ground or no façade to draw"), false;
+  }
+  const MeshVertex* ground = &static_scene_.vertices[static_scene_.ground.front().begin];
   Mesh probe;
-  for (const auto& [normal, albedo] : {std::pair(Eigen::Vector3f::UnitZ().eval(), arena_.ground_colour.cast<float>().eval()),
-                                       std::pair((-Eigen::Vector3f::UnitX()).eval(), arena_.wall_colour.cast<float>().eval())}) {
+  for (const MeshVertex* face : {ground, static_cast<const MeshVertex*>(&*facade)}) {
     for (const Eigen::Vector2f& corner : {Eigen::Vector2f(-1, -1), Eigen::Vector2f(3, -1), Eigen::Vector2f(-1, 3)}) {
-      probe.push_back({{corner.x(), corner.y(), 0.5f}, {normal.x(), normal.y(), normal.z()}, {albedo.x(), albedo.y(), albedo.z()}});
+      MeshVertex v = *face;
+      v.position[0] = corner.x(), v.position[1] = corner.y(), v.position[2] = 0.5f;
+      probe.push_back(v);
     }
   }
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(probe.size() * sizeof(MeshVertex)), probe.data(), GL_STATIC_DRAW);
@@ -449,7 +462,8 @@ bool OsMesaRenderer::Init(std::string* error) {
     }
   }
 
-  // Core in 4.5 but not among libOSMesa's exported symbols: look them up.
+  // Core in 4.5, which the context is, but not among libOSMesa's exported symbols: look them up
+  // (a null is a broken installation).
   auto clip_control = reinterpret_cast<PFNGLCLIPCONTROLPROC>(OSMesaGetProcAddress("glClipControl"));
   clear_tex_sub_image_ = reinterpret_cast<PFNGLCLEARTEXSUBIMAGEPROC>(OSMesaGetProcAddress("glClearTexSubImage"));
   if (!clip_control || !clear_tex_sub_image_) {
@@ -489,8 +503,11 @@ const OsMesaRenderer::LitColours& OsMesaRenderer::Colours(const RenderSettings& 
   // wall's face, read back.
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glViewport(0, 0, map_.pinhole().width, map_.pinhole().height);
+  glDisable(GL_BLEND);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_SCISSOR_TEST);
   ClearToSky(arena_, s);
-  glClear(GL_COLOR_BUFFER_BIT);
+  glClear(GL_COLOR_BUFFER_BIT);  // whole: a scissored clear is drawn, not cleared
   UseProgram(scene_program_, Eigen::Matrix4f::Identity(), s);
   glEnable(GL_SCISSOR_TEST);
   glBindVertexArray(probe_vao_);
@@ -601,7 +618,7 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
   glBindBuffer(GL_ARRAY_BUFFER, frame_vbo_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ring.size() * sizeof(FrameVertex)), ring.data(), GL_STREAM_DRAW);
   for (const PixelBox& clip : plan.regions) {
-    auto scissor = [&clip](const PixelBox& b) {  // `b` within `clip`
+    auto scissor = [&clip](const PixelBox& b) {  // `b` within `clip` (no effect with depth: no scissor test)
       const GLint x0 = std::max(b.x, clip.x), y0 = std::max(b.y, clip.y);
       const GLint x1 = std::min(b.x + b.width, clip.x + clip.width), y1 = std::min(b.y + b.height, clip.y + clip.height);
       glScissor(x0, y0, std::max(x1 - x0, 0), std::max(y1 - y0, 0));

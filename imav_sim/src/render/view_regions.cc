@@ -48,24 +48,25 @@ bool SegmentMeetsBox(const Vector3d& from, const Vector3d& to, const Vector3d& l
   return true;
 }
 
-// The rows whose every pixel's ray satisfies `sees` (given the pixel), when those that do form a
-// convex set: a row does if its two ends, a pixel beyond the view on each side, do, and such rows
-// are consecutive. A row of margin is left out where the span ends inside the view.
+// The rows whose every pixel's ray satisfies `sees`, when the rays that do form a convex set: a
+// row does if its two ends, a pixel beyond the view on each side, do, and such rows are
+// consecutive. Rows -1 and height, beyond the view, are tested too, so that a row of margin is
+// left out at each end of the span.
 template <typename Sees>
 RowSpan RowsWhere(const PinholeView& view, const Eigen::Isometry3d& optical_in_world, const Sees& sees) {
   const Eigen::Matrix3d rotation = optical_in_world.linear();
-  std::vector<bool> inside(static_cast<size_t>(view.height));
-  for (int row = 0; row < view.height; ++row) {
+  std::vector<bool> inside(static_cast<size_t>(view.height) + 2);  // rows -1 .. height
+  for (int row = -1; row <= view.height; ++row) {
     const double v = view.height - 1 - row;  // GL window row to pinhole pixel row
     auto ray = [&](double u) { return Vector3d(rotation * Vector3d((u - view.cx) / view.fx, (v - view.cy) / view.fy, 1.0)); };
-    inside[static_cast<size_t>(row)] = sees(ray(-1.0)) && sees(ray(view.width));
+    inside[static_cast<size_t>(row + 1)] = sees(ray(-1.0)) && sees(ray(view.width));
   }
   const auto first = std::find(inside.begin(), inside.end(), true);
   if (first == inside.end()) return {};
   const auto last = std::find(first, inside.end(), false);
-  RowSpan span{static_cast<int>(first - inside.begin()), static_cast<int>(last - inside.begin())};
-  if (span.first > 0) ++span.first;
-  if (span.last < view.height) --span.last;
+  // Back to rows (index - 1), one in from each end, within the view.
+  const RowSpan span{std::max(static_cast<int>(first - inside.begin()), 0),
+                     std::min(static_cast<int>(last - inside.begin()) - 2, view.height)};
   if (span.last <= span.first) return {};
   return span;
 }
@@ -160,13 +161,17 @@ std::optional<std::vector<PixelRect>> FrameBoxes(const Arena& arena, const Pinho
                   static_cast<int>(std::clamp(std::ceil(hi_x) + 2, 0.0, double(view.width))),
                   static_cast<int>(std::clamp(std::ceil(hi_y) + 2, 0.0, double(view.height)))};
     if (box.x1 <= box.x0 || box.y1 <= box.y0) continue;  // out of view
-    for (auto other = boxes.begin(); other != boxes.end();) {
-      if (other->x0 < box.x1 && box.x0 < other->x1 && other->y0 < box.y1 && box.y0 < other->y1) {
-        box = {std::min(box.x0, other->x0), std::min(box.y0, other->y0), std::max(box.x1, other->x1),
-               std::max(box.y1, other->y1)};
-        other = boxes.erase(other);
-      } else {
-        ++other;
+    // Merged with every box it overlaps, until it overlaps none.
+    for (bool merged = true; merged;) {
+      merged = false;
+      for (auto other = boxes.begin(); other != boxes.end(); ++other) {
+        if (other->x0 < box.x1 && box.x0 < other->x1 && other->y0 < box.y1 && box.y0 < other->y1) {
+          box = {std::min(box.x0, other->x0), std::min(box.y0, other->y0), std::max(box.x1, other->x1),
+                 std::max(box.y1, other->y1)};
+          boxes.erase(other);
+          merged = true;
+          break;
+        }
       }
     }
     boxes.push_back(box);

@@ -31,7 +31,7 @@ bool GroundCellHidden(const Box& hull, const PinholeView& view, const Eigen::Iso
 // The pinhole view's rows, as GL window rows (0 at the bottom), whose every pixel's ray meets the
 // ground plane z = 0 inside the rectangle [lo, hi] (1 cm smaller) at least 2 `near` ahead of the
 // camera (whatever stands in front): [first, last), empty when first == last. A row of margin is
-// left out where the span ends inside the view.
+// left out at each end.
 struct RowSpan {
   int first = 0, last = 0;
 };
@@ -48,9 +48,9 @@ struct PixelRect {
 // frames and openings on it lie inside FrameBoxes.
 RowSpan FacadeRows(const Arena& arena, const PinholeView& view, const Eigen::Isometry3d& optical_in_world, double near);
 
-// Per frame in view (Arena::Landmarks() order, the door's and the window's, their openings inside):
-// the box of GL window pixels the frame grown by margins[i] metres can colour, with two to spare,
-// clipped to the view; boxes that overlap are merged. nullopt when a frame reaches behind the
+// Per frame in view (the door's and the window's, their openings inside; margins in
+// Arena::Landmarks() order): the box of GL window pixels the frame grown by margins[i] metres can
+// colour, with two to spare, clipped to the view; boxes that overlap are merged, in no set order. nullopt when a frame reaches behind the
 // camera, where its image is unbounded.
 std::optional<std::vector<PixelRect>> FrameBoxes(const Arena& arena, const PinholeView& view,
                                                  const Eigen::Isometry3d& optical_in_world, double near,
