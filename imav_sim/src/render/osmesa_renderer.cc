@@ -17,14 +17,15 @@
 // house, its interior shows only through the door and the window, so in painter's order it is
 // drawn only inside the scissor boxes of their images: fragments the hull would paint over anyway
 // are most of llvmpipe's work near the house (the depth-buffered path draws it whole). For the same
-// reason the ground cells the house hides from the camera are left out (GroundCellHidden). What sees
-// a single plain surface is not rasterised at all but filled with its colour by glClearTexSubImage,
-// a memset: the rows that see nothing but the ground (GroundRows), up to half of a frame, and those
-// that see nothing but the façade's wall (FacadeRows, all of them near it) outside the frames'
-// boxes (FrameBoxes); the rest is filled with the sky's colour (cheaper than llvmpipe's own clear)
-// and the scene drawn in it, box by box. The bytes filled in are
-// the ones llvmpipe writes for the sky, the ground and the wall under the frame's lighting, read
-// back from a probe drawn once per lighting, so the image is the same to the bit.
+// reason the ground cells the house hides from the camera are left out (GroundCellHidden). Plain
+// surfaces are filled with their colour by glClearTexSubImage, a memset, instead of rasterised:
+// the rows whose rays all meet the ground (GroundRows, up to half of a frame; the house is still
+// drawn over them, the ground cells not), and the rows that see nothing but the façade's wall
+// (FacadeRows, all of them near it) outside the frames' boxes (FrameBoxes), where nothing is
+// drawn. The rest is filled with the sky's colour (cheaper than llvmpipe's own clear) and the
+// scene drawn in it, region by region. The bytes filled in are the ones llvmpipe writes for the
+// sky, the ground and the wall under the frame's lighting, read back from a probe drawn once per
+// lighting, so the image is the same to the bit.
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/glext.h>
@@ -303,8 +304,9 @@ class OsMesaRenderer final : public Renderer {
  private:
   bool MakeCurrent(std::string* error);
   void UploadScene(const std::vector<Distractor>& distractors);
-  // The ground cells the house does not hide; for the painter's order, with its interior drawn.
-  void DrawVisibleGround(const Eigen::Isometry3d& optical_in_world);
+  // The vertex ranges [begin, end) of the ground cells the house does not hide, neighbours joined;
+  // for the painter's order, with its interior drawn.
+  std::vector<std::pair<GLint, GLsizei>> VisibleGround(const Eigen::Isometry3d& optical_in_world) const;
   // The bytes llvmpipe writes for the sky (the clear colour), the ground and the façade's wall
   // under `settings`' lighting, found by drawing them once per lighting: blocks of them are filled
   // in by hand.
@@ -530,17 +532,19 @@ void OsMesaRenderer::Fill(const PixelRect& r, const std::array<uint8_t, 4>& rgba
   clear_tex_sub_image_(colour_, 0, r.x0, r.y0, 0, r.x1 - r.x0, r.y1 - r.y0, 1, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
 }
 
-void OsMesaRenderer::DrawVisibleGround(const Eigen::Isometry3d& optical_in_world) {
-  size_t begin = 0, end = 0;  // a run of visible cells' vertices, drawn at once
+std::vector<std::pair<GLint, GLsizei>> OsMesaRenderer::VisibleGround(const Eigen::Isometry3d& optical_in_world) const {
+  std::vector<std::pair<GLint, GLsizei>> runs;  // (first vertex, count)
   for (const StaticScene::GroundCell& cell : static_scene_.ground) {
     if (GroundCellHidden(arena_.house, map_.pinhole(), optical_in_world, kNear, cell.lo, cell.hi)) continue;
-    if (cell.begin != end) {
-      if (end > begin) glDrawArrays(GL_TRIANGLES, static_cast<GLint>(begin), static_cast<GLsizei>(end - begin));
-      begin = cell.begin;
+    const GLint begin = static_cast<GLint>(cell.begin);
+    const GLsizei count = static_cast<GLsizei>(cell.end - cell.begin);
+    if (!runs.empty() && runs.back().first + runs.back().second == begin) {
+      runs.back().second += count;
+    } else {
+      runs.emplace_back(begin, count);
     }
-    end = cell.end;
   }
-  if (end > begin) glDrawArrays(GL_TRIANGLES, static_cast<GLint>(begin), static_cast<GLsizei>(end - begin));
+  return runs;
 }
 
 OsMesaRenderer::Plan OsMesaRenderer::FillPlainRegions(const Eigen::Isometry3d& optical_in_world,
@@ -617,6 +621,8 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
   const std::vector<FrameVertex> ring = FrameRingMesh(arena_, margins);
   glBindBuffer(GL_ARRAY_BUFFER, frame_vbo_);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ring.size() * sizeof(FrameVertex)), ring.data(), GL_STREAM_DRAW);
+  const std::vector<std::pair<GLint, GLsizei>> ground =
+      interior ? VisibleGround(optical_in_world) : std::vector<std::pair<GLint, GLsizei>>{};
   for (const PixelBox& clip : plan.regions) {
     auto scissor = [&clip](const PixelBox& b) {  // `b` within `clip` (no effect with depth: no scissor test)
       const GLint x0 = std::max(b.x, clip.x), y0 = std::max(b.y, clip.y);
@@ -633,7 +639,7 @@ void OsMesaRenderer::DrawPinhole(const Eigen::Isometry3d& optical_in_world, cons
       for (const RowSpan& rows : {RowSpan{0, plan.ground_rows.first}, RowSpan{plan.ground_rows.last, p.height}}) {
         if (rows.last <= rows.first) continue;
         scissor({0, rows.first, p.width, rows.last - rows.first});
-        DrawVisibleGround(optical_in_world);
+        for (const auto& [first, count] : ground) glDrawArrays(GL_TRIANGLES, first, count);
       }
       for (const PixelBox& b : *interior) {
         scissor(b);
