@@ -21,6 +21,7 @@
 #include <functional>
 #include <limits>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "imav_common/names.h"
@@ -53,6 +54,7 @@ class Pilot {
     subs_.push_back(nh_.subscribe<sensor_msgs::CameraInfo>(topics::kFrontCameraInfo, 5, [this](const sensor_msgs::CameraInfoConstPtr& m) {
       std::lock_guard<std::mutex> l(mutex_);
       info_ = m;
+      info_stamps_.insert(m->header.stamp);
     }));
     subs_.push_back(nh_.subscribe<imav_msgs::LandmarkDetections>(topics::kGroundTruthCorners, 5,
                                                                  [this](const imav_msgs::LandmarkDetectionsConstPtr& m) {
@@ -118,6 +120,7 @@ class Pilot {
   nav_msgs::OdometryConstPtr gt_;
   sensor_msgs::ImageConstPtr image_;
   sensor_msgs::CameraInfoConstPtr info_;
+  std::set<ros::Time> info_stamps_;  // every camera_info's: an image's own may come in after it
   imav_msgs::LandmarkDetectionsConstPtr corners_;
   sensor_msgs::RangeConstPtr sonar_;
   double last_tick_ = 0.0;
@@ -201,6 +204,9 @@ TEST(SimulatorNodelet, TakeoffHoverFlyForwardLand) {
   ASSERT_TRUE(pilot.WaitFor([&] { return pilot.State() == imav_msgs::Navdata::LANDED; }, 30.0))
       << "never landed, state " << pilot.State();
 
+  // The image and its camera_info come on two connections, either first: wait for a pair.
+  EXPECT_TRUE(pilot.WaitFor([&] { return pilot.image_ && pilot.info_stamps_.count(pilot.image_->header.stamp); }, 2.0))
+      << "no camera_info with the newest image's stamp";
   std::lock_guard<std::mutex> l(pilot.mutex_);
   EXPECT_EQ(pilot.collisions_, 0);
   EXPECT_TRUE(pilot.imu_finite_);
@@ -217,7 +223,6 @@ TEST(SimulatorNodelet, TakeoffHoverFlyForwardLand) {
   EXPECT_EQ(pilot.image_->header.frame_id, frames::kFrontCameraOptical);
   EXPECT_EQ(pilot.image_->data.size(), 640u * 360u * 3u);
   ASSERT_TRUE(pilot.info_);
-  EXPECT_EQ(pilot.info_->header.stamp, pilot.image_->header.stamp);
   EXPECT_NEAR(pilot.info_->K[0], 564.45, 1e-9);
   ASSERT_TRUE(pilot.corners_);
   EXPECT_EQ(pilot.corners_->image_width, 640u);
