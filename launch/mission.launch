@@ -27,6 +27,8 @@
   <arg name="exposure" default="1.0" doc="gain on the final image"/>
   <arg name="image_noise" default="2.0" doc="camera sensor noise, grey levels (one sigma)"/>
   <arg name="camera_cut_time" default="-1" doc="sim seconds after which the camera stream stops; negative: never"/>
+  <arg name="faults" default="" doc="simulator faults: a name from imav_sim/config/faults (camera_freeze_2s, ...) or a YAML file's path; empty: none"/>
+  <arg name="sim_params" default="{}" doc="further simulator parameters as a YAML dict, given last, e.g. &quot;{frame_drop_rate: 0.1}&quot;"/>
   <!-- Time -->
   <arg name="lockstep" default="true" doc="true: the simulator waits for the mission's ack every frame (deterministic); false: free running, and the mission steps on a timer of its own (as on a real drone)"/>
   <arg name="real_time_factor" default="1.0" doc="free running only: 1 = real time, 0 = as fast as possible"/>
@@ -122,6 +124,10 @@
     <param name="command_latency_frames" value="$(arg command_latency_frames)"/>
     <!-- The mission, and the recorder when there is one. -->
     <param name="tick_subscribers" value="$(eval 2 if arg('record') else 1)"/>
+    <!-- Faults and single effects, after the profile's parameters so that they win. -->
+    <rosparam if="$(eval arg('faults') != '')" command="load"
+              file="$(eval arg('faults') if arg('faults').endswith('.yaml') else find('imav_sim') + '/config/faults/' + arg('faults') + '.yaml')"/>
+    <rosparam subst_value="true">$(arg sim_params)</rosparam>
   </group>
 
   <!-- rosbag record subscribes to topics given by name at once, before the sim clock runs (given
