@@ -21,6 +21,8 @@ BUILD = Path(os.environ.get("IMAV_BUILD") or ROOT / "build")
 # Every result field but the wall-clock ones is fixed by the flight's arguments (lockstep).
 WALL_CLOCK_KEYS = ("wall_time_s", "real_time_factor")
 RUNS, SEED = 6, 7
+# Every flight names its sensor profile, so that the default's flip moves no baseline.
+PROFILE = "sensor_profile:=ideal"
 
 
 def in_workspace(*cmd):

@@ -27,14 +27,14 @@ from pathlib import Path
 
 import pytest
 
-from conftest import (RUNS, SEED, comparable, flight_records, in_workspace, live, plain_roslaunch, run_campaign,
+from conftest import (PROFILE, RUNS, SEED, comparable, flight_records, in_workspace, live, plain_roslaunch, run_campaign,
                       workspace_env, CAMPAIGN)
 
 
 @pytest.fixture(scope="module")
 def reference(workdir):
     out = workdir / "local"
-    text = run_campaign(out, "--runs", RUNS, "--seed", SEED, "--workers", "2", "--fresh")
+    text = run_campaign(out, "--runs", RUNS, "--seed", SEED, "--workers", "2", "--fresh", "--", PROFILE)
     records = flight_records(out)
     assert len(records) == RUNS, text
     assert all(r["result"] for r in records.values()), text
@@ -114,7 +114,8 @@ def test_dask_campaign_equals_the_local_run(reference, dask_cluster, workdir):
     sockets = listening([p.pid for p in dask_cluster.procs.values()])
     assert sockets and all(addr == "127.0.0.1" for addr, _ in sockets), sockets
     out = workdir / "dask"
-    text = run_campaign(out, "--runs", RUNS, "--seed", SEED, "--scheduler", dask_cluster.address, "--keep-stacks")
+    text = run_campaign(out, "--runs", RUNS, "--seed", SEED, "--scheduler", dask_cluster.address, "--keep-stacks", "--",
+                        PROFILE)
     dask_cluster.stop("w3-other-cpu")
     refused = [line for line in text.splitlines() if line.startswith("refusing worker")]
     assert len(refused) == 1 and "name w3-other-cpu" in refused[0] and "llvmpipe_caps" in refused[0], text
@@ -156,7 +157,7 @@ def test_resume_flies_only_the_missing(dask_cluster, workdir):
 def test_sweep_two_by_two(dask_cluster, workdir):
     out = workdir / "sweep"
     text = run_campaign(out, "--runs", "1", "--seed", SEED, "--sweep", "image_noise=1,3", "--sweep",
-                        "entry=window,door", "--scheduler", dask_cluster.address, "--keep-stacks")
+                        "entry=window,door", "--scheduler", dask_cluster.address, "--keep-stacks", "--", PROFILE)
     table = json.loads((out / "sweep.json").read_text())
     assert [c["args"] for c in table["cells"]] == [
         {"image_noise": "1", "entry": "window"}, {"image_noise": "1", "entry": "door"},

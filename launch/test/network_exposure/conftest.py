@@ -100,7 +100,7 @@ class Stack:
         self.log = self.workdir / "mission.log"
         self.out = open(self.workdir / "run_mission.out", "w")
         self.process = subprocess.Popen(["ip", "netns", "exec", net.a, str(ROOT / "scripts" / "run_mission.sh"),
-                                         "--no-setup", "exit_when_done:=false"], env=env, stdout=self.out,
+                                         "--no-setup", "sensor_profile:=ideal", "exit_when_done:=false"], env=env, stdout=self.out,
                                         stderr=subprocess.STDOUT, start_new_session=True)
         self.namespace_pid = None
         try:
