@@ -88,11 +88,14 @@ def write_pose_topics(bag, stamps, methods):
             bag.write(NAMES.pnp_pose(name), msg, stamp(ns))
 
 
-def write_ekf(bag, stamps, f):
+def write_ekf(bag, stamps, f, covariance=None):
+    """f(k, ns) -> (position, quaternion); covariance(k, ns) -> the 36 values of pose.covariance."""
     for k, ns in enumerate(stamps):
         msg = Odometry()
         msg.header.stamp, msg.header.frame_id, msg.child_frame_id = stamp(ns), "world", "base_link"
         msg.pose.pose = pose(*f(k, ns))
+        if covariance is not None:
+            msg.pose.covariance = list(covariance(k, ns))
         bag.write(NAMES.ekf_odom, msg, stamp(ns))
     status = FilterStatus()
     status.header.stamp, status.state = stamp(stamps[-1]), FilterStatus.RUNNING

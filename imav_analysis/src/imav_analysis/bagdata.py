@@ -36,9 +36,10 @@ class _PoseSeries:
 
     def __init__(self, name):
         self.name, self.t, self.p, self.q, self.r = name, [], [], [], []
+        self.cov = []  # the position block of each pose's covariance, when the poses carry one
         self.non_finite = 0
 
-    def add(self, stamp_ns, pose, received_ns):
+    def add(self, stamp_ns, pose, received_ns, covariance=None):
         p, q = _pose_arrays(pose)
         if not (np.all(np.isfinite(p)) and np.all(np.isfinite(q))) or np.linalg.norm(q) < 1e-6:
             self.non_finite += 1
@@ -47,9 +48,12 @@ class _PoseSeries:
         self.p.append(p)
         self.q.append(q)
         self.r.append(received_ns)
+        if covariance is not None:
+            self.cov.append(np.asarray(covariance, dtype=float).reshape(6, 6)[:3, :3])
 
     def trajectory(self):
-        return Trajectory(self.name, self.t, self.p, self.q, self.r)
+        cov = self.cov if len(self.cov) == len(self.t) and self.cov else None
+        return Trajectory(self.name, self.t, self.p, self.q, self.r, position_cov=cov)
 
 
 class Landmark:
@@ -165,7 +169,7 @@ def _read_messages(bag, data, names, has_pnp_frame, pose_topics):
             gt.add(_stamp_ns(msg.header), msg.pose.pose, received)
             data.ground_truth_frames = (msg.header.frame_id, msg.child_frame_id)
         elif topic == names.ekf_odom:
-            ekf.add(_stamp_ns(msg.header), msg.pose.pose, received)
+            ekf.add(_stamp_ns(msg.header), msg.pose.pose, received, msg.pose.covariance)
             data.ekf_frames = (msg.header.frame_id, msg.child_frame_id)
         elif topic == names.pnp_frame:
             data.pnp_frames += 1

@@ -7,9 +7,10 @@ from . import rotations
 class Trajectory:
     """Poses of one source: stamps (int ns), positions (N, 3), orientations (N, 4, x y z w), and
     for each the time the bag received it (int ns) for latency. Sorted by stamp, stamps unique
-    (a repeated stamp keeps its last message, as a consumer that overwrites by stamp would)."""
+    (a repeated stamp keeps its last message, as a consumer that overwrites by stamp would).
+    position_cov (N, 3, 3), when the source reports one (the EKF), or None."""
 
-    def __init__(self, name, stamps_ns, positions, quaternions, received_ns=None):
+    def __init__(self, name, stamps_ns, positions, quaternions, received_ns=None, position_cov=None):
         self.name = name
         t = np.asarray(stamps_ns, dtype=np.int64).reshape(-1)
         p = np.asarray(positions, dtype=float).reshape(-1, 3)
@@ -21,6 +22,9 @@ class Trajectory:
         last[:-1] = t[1:] != t[:-1]
         self.duplicates = int(np.count_nonzero(~last))
         self.stamps_ns, self.positions, self.quaternions, self.received_ns = t[last], p[last], q[last], r[last]
+        self.position_cov = None
+        if position_cov is not None:
+            self.position_cov = np.asarray(position_cov, dtype=float).reshape(-1, 3, 3)[order][last]
 
     def __len__(self):
         return len(self.stamps_ns)
@@ -34,8 +38,9 @@ class Trajectory:
         return (self.received_ns - self.stamps_ns).astype(float) * 1e-9
 
     def subset(self, mask):
+        cov = None if self.position_cov is None else self.position_cov[mask]
         return Trajectory(self.name, self.stamps_ns[mask], self.positions[mask], self.quaternions[mask],
-                          self.received_ns[mask])
+                          self.received_ns[mask], cov)
 
 
 def associate(reference, stamps_ns, tolerance_s):
