@@ -53,6 +53,13 @@ entries:
 
 points:
   takeoff: [0.0, 0.0, 0.0]         # 10 m in front of the façade (8-10 m suggested: docs/background/ardrone.md)
+  # The camera calibration manoeuvre (imav_mission/config/calibration.yaml, docs/calibration.md):
+  # far and near, left and right of the entries, so that their corners cross the whole image.
+  calib_far: [2.5, 0.25, 0.0]
+  calib_left: [4.0, 3.0, 0.0]
+  calib_right: [4.0, -3.0, 0.0]
+  calib_near: [6.0, 0.25, 0.0]
+  calib_near_right: [6.5, -1.5, 0.0]
 
 landing_zone:
   centre: [12.5, -1.5, 0.0]        # 2.5 m inside, on the window's axis
