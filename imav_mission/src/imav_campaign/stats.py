@@ -33,6 +33,21 @@ def landing_error(result, arena):
     return None
 
 
+# A landed drone's body origin, above the floor (m): the AR.Drone stands 0.065 m on its hull.
+LANDED_Z = 0.2
+# Ends that are not a landing the mission chose: it never finished, or the judge had no truth.
+UNSAFE_REASONS = ("unfinished", "collision", "no_ground_truth")
+
+
+def safe(result):
+    """A safe outcome: no collision, and the mission brought the drone down itself, inside or
+    outside (the ground truth's final height says it is on the floor)."""
+    if not result or result.get("collisions", 0) > 0 or result.get("reason") in UNSAFE_REASONS:
+        return False
+    final = result.get("final_position")
+    return bool(final) and final[2] < LANDED_Z
+
+
 def cell_summary(records, arena, expected):
     """One cell: `records` are its flights' records; `expected` how many it should have."""
     results = [r["result"] for r in records if r.get("result")]
@@ -51,6 +66,7 @@ def cell_summary(records, arena, expected):
         "success_rate": round(ok / n, 4) if n else None,
         "wilson95": [round(low, 4), round(high, 4)],
         "no_result": n - len(results),
+        "safe_outcomes": sum(1 for r in results if safe(r)),
         "runs_with_collision": sum(1 for r in results if r.get("collisions", 0) > 0),
         "collisions": sum(r.get("collisions", 0) for r in results),
         "landing_error_m": _stats(errors),
@@ -70,17 +86,19 @@ def _fmt(s, key="mean", digits=2):
 
 
 def sweep_markdown(table, swept, title):
-    head = swept + ["flights", "success", "Wilson 95 %", "with collision", "collisions", "landing error (m)",
+    head = swept + ["flights", "success", "Wilson 95 %", "safe", "with collision", "collisions", "landing error (m)",
                     "flight time (s)", "no result"]
     lines = ["# " + title, "", "| " + " | ".join(head) + " |", "| " + " | ".join(["---"] * len(head)) + " |"]
     for row in table:
         rate = "%.1f %% (%d/%d)" % (100 * row["success_rate"], row["successes"], row["flights"]) if row["flights"] else "-"
         lo, hi = row["wilson95"]
         lines.append("| " + " | ".join([str(row["args"][k]) for k in swept] + [
-            str(row["flights"]), rate, "%.1f-%.1f %%" % (100 * lo, 100 * hi), str(row["runs_with_collision"]),
+            str(row["flights"]), rate, "%.1f-%.1f %%" % (100 * lo, 100 * hi), str(row["safe_outcomes"]),
+            str(row["runs_with_collision"]),
             str(row["collisions"]), _fmt(row["landing_error_m"]), _fmt(row["flight_time_s"], digits=1),
             str(row["no_result"])]) + " |")
-    lines += ["", "Success: completed, crossed, no collision, landed in the zone (ground truth). Landing error: "
+    lines += ["", "Success: completed, crossed, no collision, landed in the zone (ground truth). Safe: no collision, "
+              "and the mission landed the drone itself, inside or outside. Landing error: "
               "mean horizontal distance from the zone's centre over the flights that crossed. Flight time: mean "
               "mission sim time. A flight without a result counts as a failure."]
     return "\n".join(lines) + "\n"
@@ -89,12 +107,13 @@ def sweep_markdown(table, swept, title):
 def sweep_csv(table, swept):
     out = io.StringIO()
     w = csv.writer(out)
-    w.writerow(swept + ["flights", "successes", "success_rate", "wilson95_low", "wilson95_high", "runs_with_collision",
+    w.writerow(swept + ["flights", "successes", "success_rate", "wilson95_low", "wilson95_high", "safe_outcomes",
+                        "runs_with_collision",
                         "collisions", "landing_error_mean_m", "flight_time_mean_s", "no_result", "missing"])
     for row in table:
         w.writerow([row["args"][k] for k in swept] + [
             row["flights"], row["successes"], row["success_rate"], row["wilson95"][0], row["wilson95"][1],
-            row["runs_with_collision"], row["collisions"],
+            row["safe_outcomes"], row["runs_with_collision"], row["collisions"],
             row["landing_error_m"]["mean"] if row["landing_error_m"] else "",
             row["flight_time_s"]["mean"] if row["flight_time_s"] else "", row["no_result"], row["missing"]])
     return out.getvalue()

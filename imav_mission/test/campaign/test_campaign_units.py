@@ -53,6 +53,17 @@ def test_plan_grid_and_flights(arena):
     assert "image_noise" in P.launch_arguments(paths.MISSION_LAUNCH)
 
 
+def test_safe_outcomes():
+    landed_outside = {"reason": "camera_lost", "collisions": 0, "final_position": [4.5, -1.1, 0.065]}
+    assert stats.safe(landed_outside)
+    assert stats.safe(dict(landed_outside, reason="completed"))
+    assert not stats.safe(dict(landed_outside, collisions=1))
+    assert not stats.safe(dict(landed_outside, final_position=[4.5, -1.1, 1.2]))  # still in the air
+    assert not stats.safe(dict(landed_outside, reason="unfinished"))
+    assert not stats.safe(dict(landed_outside, final_position=None))
+    assert not stats.safe(None)
+
+
 def test_tables(arena):
     centre = arena["landing_zone"]["centre"]
     ok = {"success": True, "reason": "completed", "crossed": True, "collisions": 0, "sim_time_s": 25.0,
@@ -64,9 +75,11 @@ def test_tables(arena):
     assert table[0]["successes"] == 1 and table[0]["success_rate"] == 0.5
     assert table[0]["landing_error_m"]["mean"] == pytest.approx(0.5)
     assert table[0]["runs_with_collision"] == 1 and table[0]["collisions"] == 2
+    assert table[0]["safe_outcomes"] == 1
     assert table[1]["no_result"] == 1 and table[1]["missing"] == 1 and table[1]["success_rate"] == 0.0
     md = stats.sweep_markdown(table, ["image_noise"], "t")
     assert "| 0 | 2 | 50.0 % (1/2) |" in md
+    assert "%% | 1 | 1 | 2 | 0.50 |" in md.replace("%", "%%")  # safe, with collision, collisions, landing error
     assert stats.sweep_csv(table, ["image_noise"]).splitlines()[1].startswith("0,2,1,0.5,")
 
 
