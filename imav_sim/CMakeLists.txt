@@ -9,6 +9,7 @@ find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rosgraph_msgs s
   sensor_msgs nav_msgs tf2 tf2_ros imav_msgs imav_common imav_codec)
 find_package(Eigen3 REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 

@@ -2,6 +2,7 @@
 # the nodelet as imav_sim_nodelets, their tests and benchmarks. Included by imav_sim's CMakeLists.txt.
 
 add_library(imav_sim
+  src/codec_worker.cc
   src/corner_truth.cc
   src/distractors.cc
   src/firmware.cc
@@ -12,7 +13,7 @@ add_library(imav_sim
   src/sensors.cc
   src/simulator.cc)
 target_include_directories(imav_sim PUBLIC include ${EIGEN3_INCLUDE_DIR})
-target_link_libraries(imav_sim PUBLIC imav_common PRIVATE PkgConfig::ODE imav_codec)
+target_link_libraries(imav_sim PUBLIC imav_common imav_codec PRIVATE PkgConfig::ODE Threads::Threads)
 imav_strict(imav_sim)
 
 # Glue: the simulator nodelet (message conversions, parameters, the sim thread).

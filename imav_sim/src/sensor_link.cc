@@ -185,27 +185,28 @@ void SensorLink::Push(PeriodOutput* period) {
     notices_.push_back(Fmt("fault: camera freeze of %.2f s from t=%.3f", faults_.camera_freeze_s, t));
     freeze_logged_ = true;
   }
-  // The drone encodes every frame it captures; what the link loses is a packet.
-  std::vector<uint8_t> packet;
+  // The drone encodes every frame it captures; what the link loses is a packet. The coding runs on
+  // the codec's own thread, in order; the picture is waited for when the frame arrives.
+  const bool dropped = link_.frame_drop_rate > 0 && uniform_(video_rng_) < link_.frame_drop_rate;
+  const bool delivered = !(t < freeze_until_ || fault_freeze || dropped);
+  std::future<codec::DecodedFrame> coded;
+  int64_t packet_index = -1;
   if (link_.h264 && f.rendered) {
-    if (!encoder_) {
+    if (!codec_) {
       codec::H264Options o;
       o.width = width_;
       o.height = height_;
       o.bitrate_kbps = link_.bitrate_kbps;
       o.keyframe_interval = link_.keyframe_interval;
-      encoder_ = std::make_unique<codec::H264Encoder>(o);
-      decoder_ = std::make_unique<codec::H264Decoder>(o);
+      codec_ = std::make_unique<CodecWorker>(o);
     }
-    codec::Packet p = encoder_->Encode({f.rgb.data(), width_, height_, 3 * static_cast<size_t>(width_)});
-    packet = std::move(p.data);
+    packet_index = codec_->frames_submitted();
+    coded = codec_->Submit(std::move(f.rgb), delivered);
     f.rgb.clear();
   }
-  const bool dropped = link_.frame_drop_rate > 0 && uniform_(video_rng_) < link_.frame_drop_rate;
-  if (t < freeze_until_ || fault_freeze || dropped) return;
+  if (!delivered) return;
   DeliveredFrame d{Arrival(t, link_.video, video_rng_, &last_video_arrival_), 0.0, std::move(f), Corruption::kNone,
-                   std::move(packet)};
-  if (!d.packet.empty()) d.packet_index = encoder_->frames_encoded() - 1;
+                   std::move(coded), packet_index};
   d.stamp = stamp_of(t, d.arrival);
   if (faults_.corrupt_images > 0 && faults_.corrupt_images_at >= 0 && t >= faults_.corrupt_images_at &&
       corrupt_left_ != 0) {
@@ -228,9 +229,8 @@ void SensorLink::Deliver(double until, Delivery* out) {
   while (!frames_.empty() && frames_.front().arrival <= until) {
     DeliveredFrame d = std::move(frames_.front());
     frames_.pop_front();
-    if (!d.packet.empty()) {
-      codec::DecodedFrame decoded = decoder_->Decode(d.packet.data(), d.packet.size(), d.packet_index);
-      d.packet.clear();
+    if (d.coded.valid()) {
+      codec::DecodedFrame decoded = d.coded.get();
       // Said once per episode of damage (the SDK's words: "Decoding failed for a P frame ..."), and
       // for every packet that gives no picture.
       if ((decoded.status == codec::FrameStatus::kDecodedWithErrors && !in_damage_) ||

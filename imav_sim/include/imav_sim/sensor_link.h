@@ -17,17 +17,15 @@
 
 #include <cstdint>
 #include <deque>
+#include <future>
 #include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "imav_codec/h264.h"
+#include "imav_sim/codec_worker.h"
 #include "imav_sim/simulator.h"
-
-namespace imav::codec {
-class H264Encoder;
-class H264Decoder;
-}  // namespace imav::codec
 
 namespace imav::sim {
 
@@ -78,8 +76,8 @@ struct DeliveredFrame {
   double stamp;
   CameraFrame frame;
   Corruption corruption = Corruption::kNone;
-  std::vector<uint8_t> packet;  // h264: the encoded frame on its way (frame.rgb empty until decoded)
-  int64_t packet_index = -1;    // h264: the frame's index in the stream
+  std::future<codec::DecodedFrame> coded;  // h264: the frame on its way (frame.rgb empty until decoded)
+  int64_t packet_index = -1;               // h264: the frame's index in the stream
   bool decoded_with_errors = false;
 };
 
@@ -129,8 +127,7 @@ class SensorLink {
   double freeze_until_ = -1.0;
   double last_frame_t_ = 0.0, last_imu_t_ = 0.0;
   uint64_t spikes_ = 0, damaged_ = 0, undecoded_ = 0;
-  std::unique_ptr<codec::H264Encoder> encoder_;
-  std::unique_ptr<codec::H264Decoder> decoder_;
+  std::unique_ptr<CodecWorker> codec_;
   bool in_damage_ = false;  // h264: the last frame decoded with errors
   bool glitch_done_ = false;
   int corrupt_left_ = -1;  // -1: the fault has not begun
