@@ -29,4 +29,16 @@ std::vector<LandmarkTruth> ProjectCorners(const Arena& arena, const CameraModel&
   return out;
 }
 
+bool ProjectCorner(const Arena& arena, const CameraModel& camera, const Eigen::Isometry3d& optical_in_world,
+                   const Eigen::Vector3d& corner, Eigen::Vector2d* raw, Eigen::Vector2d* undistorted) {
+  // As ProjectCorners does it, for one corner.
+  const Eigen::Vector3d p = optical_in_world.inverse() * corner;
+  const bool outside = optical_in_world.translation().x() < arena.FacadeX();
+  *raw = Eigen::Vector2d(0, 0);
+  const bool in_front = p.z() > 1e-6 && p.head<2>().norm() / p.z() < 2.0;
+  const bool ok = in_front && camera.Project(p, raw) && camera.InImage(*raw);
+  *undistorted = in_front ? camera.NormalisedToPixel(p.head<2>() / p.z()) : Eigen::Vector2d(0, 0);
+  return ok && outside;
+}
+
 }  // namespace imav::sim

@@ -43,6 +43,16 @@ struct CameraModel {
   bool InImage(const Eigen::Vector2d& px, double margin = 0.0) const;
 };
 
+// A rolling shutter's timing: row v (0 at the top, fractional rows allowed) of an image `height`
+// rows high is exposed around stamp + RollingShutterRowOffset(v, height, readout): the rows'
+// exposure mid-times spread evenly over `readout` seconds, the first row's readout / 2 before the
+// stamp and the last row's readout / 2 after it, so the stamp is the frame's middle instant (the
+// simulator stamps its images so, imav_sim/README.md). A corner seen at pixel row v was seen at
+// that time. 0 for a global shutter (readout 0).
+inline double RollingShutterRowOffset(double v, int height, double readout) {
+  return height > 1 ? (v / (height - 1) - 0.5) * readout : 0.0;
+}
+
 // Parses a camera_info YAML as camera_calibration_parsers writes it. Throws CameraError naming the
 // key and the problem.
 CameraModel ParseCameraInfoYaml(const std::string& yaml_text);
