@@ -23,7 +23,8 @@ Eigen::Matrix4d OpticalToClip(const PinholeView& view, double near) {
   return m;
 }
 
-bool DistortionMap::Build(const CameraModel& camera, double scale, DistortionMap* map, std::string* error) {
+bool DistortionMap::Build(const CameraModel& camera, double scale, DistortionMap* map, std::string* error,
+                          int margin) {
 #ifdef __SSSE3__
   if (!__builtin_cpu_supports("ssse3")) {
     *error = "this build's distortion remap needs a CPU with SSSE3 (built with -mssse3)";
@@ -41,6 +42,10 @@ bool DistortionMap::Build(const CameraModel& camera, double scale, DistortionMap
   }
   if (!(scale > 0) || scale > 8) {
     *error = "pinhole scale must be in (0, 8]";
+    return false;
+  }
+  if (margin < 0 || margin > 256) {
+    *error = "pinhole margin must be in [0, 256] pixels";
     return false;
   }
   const int w = camera.width, h = camera.height;
@@ -75,10 +80,10 @@ bool DistortionMap::Build(const CameraModel& camera, double scale, DistortionMap
   p.fx = scale * camera.K(0, 0);
   p.fy = scale * camera.K(1, 1);
   // Source points land in [1, size - 2]: every bilinear tap and its right/lower neighbour exist.
-  p.cx = 1.0 - std::floor(p.fx * lo.x());
-  p.cy = 1.0 - std::floor(p.fy * lo.y());
-  p.width = static_cast<int>(std::ceil(p.fx * hi.x() + p.cx)) + 2;
-  p.height = static_cast<int>(std::ceil(p.fy * hi.y() + p.cy)) + 2;
+  p.cx = 1.0 + margin - std::floor(p.fx * lo.x());
+  p.cy = 1.0 + margin - std::floor(p.fy * lo.y());
+  p.width = static_cast<int>(std::ceil(p.fx * hi.x() + p.cx)) + 2 + margin;
+  p.height = static_cast<int>(std::ceil(p.fy * hi.y() + p.cy)) + 2 + margin;
   if (p.width > 16384 || p.height > 16384) {
     *error = "the undistorted view needs " + std::to_string(p.width) + "x" + std::to_string(p.height) +
              " pixels: the distortion is too strong to render";
@@ -90,9 +95,13 @@ bool DistortionMap::Build(const CameraModel& camera, double scale, DistortionMap
   m.height_ = h;
   m.pinhole_ = p;
   m.taps_.resize(source.size());
+  m.source_u_.resize(source.size());
+  m.source_v_.resize(source.size());
   const int one = 1 << kWeightBits;
   for (size_t i = 0; i < source.size(); ++i) {
     const double su = p.fx * source[i].x() + p.cx, sv = p.fy * source[i].y() + p.cy;
+    m.source_u_[i] = static_cast<float>(su);
+    m.source_v_[i] = static_cast<float>(sv);
     int iu = static_cast<int>(std::floor(su)), iv = static_cast<int>(std::floor(sv));
     int wx = static_cast<int>(std::lround((su - iu) * one)), wy = static_cast<int>(std::lround((sv - iv) * one));
     if (wx == one) wx = 0, ++iu;  // rounding reached the next texel

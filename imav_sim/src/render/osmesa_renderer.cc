@@ -41,6 +41,7 @@
 #include "imav_sim/render/view_regions.h"
 #include "imav_sim/render/scene_mesh.h"
 #include "imav_sim/render/sensor_noise.h"
+#include "imav_sim/render/shutter_remap.h"
 #include "imav_sim/renderer.h"
 
 namespace imav::sim {
@@ -211,6 +212,14 @@ bool ValidSettings(const RenderSettings& s, std::string* error) {
   if (s.motion_blur_samples < 1 || s.motion_blur_samples > kMaxBlurSamples) {
     return SetError(error, "motion_blur_samples must be in [1, 64]"), false;
   }
+  if (!finite_nonneg(s.rolling_shutter_readout) || !finite_nonneg(s.exposure_time)) {
+    return SetError(error, "rolling_shutter_readout and exposure_time must be finite and >= 0"), false;
+  }
+  if (!(s.vignetting >= 0 && s.vignetting < 1)) return SetError(error, "vignetting must be in [0, 1)"), false;
+  if (s.image_motion_blur_max_taps != 1 && s.image_motion_blur_max_taps != 2 && s.image_motion_blur_max_taps != 4 &&
+      s.image_motion_blur_max_taps != 8) {
+    return SetError(error, "image_motion_blur_max_taps must be 1, 2, 4 or 8"), false;
+  }
   for (const Distractor& d : s.distractors) {
     if (!d.min.allFinite() || !d.max.allFinite() || (d.max - d.min).minCoeff() <= 0 || !d.colour.allFinite() ||
         d.colour.minCoeff() < 0 || d.colour.maxCoeff() > 1) {
@@ -293,15 +302,20 @@ std::optional<std::vector<PixelBox>> InteriorBoxes(const Arena& arena, const Pin
 
 class OsMesaRenderer final : public Renderer {
  public:
-  OsMesaRenderer(const Arena& arena, DistortionMap map) : arena_(arena), map_(std::move(map)) {}
+  OsMesaRenderer(const Arena& arena, const CameraModel& camera, DistortionMap map)
+      : arena_(arena), camera_(camera), map_(std::move(map)), shutter_(&map_) {}
   ~OsMesaRenderer() override;
 
   bool Init(std::string* error);
   bool Draw(const Eigen::Isometry3d& optical_in_world, const Eigen::Isometry3d& optical_in_world_start,
             const RenderSettings& settings, int* slot, std::string* error) override;
-  void Develop(int slot, const RenderSettings& settings, uint64_t noise_seed, std::vector<uint8_t>* rgb) override;
+  void Develop(int slot, const RenderSettings& settings, const FrameEffects& effects, uint64_t noise_seed,
+               std::vector<uint8_t>* rgb) override;
 
  private:
+  // The plane the image-space effects follow the parallax of from `optical_in_world`: the façade
+  // while the camera is in front of it and faces it.
+  std::optional<ScenePlane> ParallaxPlane(const Eigen::Isometry3d& optical_in_world) const;
   bool MakeCurrent(std::string* error);
   void UploadScene(const std::vector<Distractor>& distractors);
   // The vertex ranges [begin, end) of the ground cells the house does not hide, neighbours joined;
@@ -333,6 +347,7 @@ class OsMesaRenderer final : public Renderer {
   bool CheckGl(const char* what, std::string* error);
 
   Arena arena_;
+  CameraModel camera_;
   DistortionMap map_;
   OSMesaContext context_ = nullptr;
   std::vector<uint8_t> default_buffer_ = std::vector<uint8_t>(4 * 4 * 4);  // OSMesa needs one; unused
@@ -349,6 +364,13 @@ class OsMesaRenderer final : public Renderer {
   std::vector<uint8_t> sub_frame_;  // motion blur: one read-back sub-frame
   std::vector<uint16_t> blur_sum_;  // and the sum of them
   std::optional<SensorNoise> noise_;  // Develop's alone
+  std::array<Eigen::Isometry3d, 2> drawn_{Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()};  // each slot's pose
+  // Develop's alone: the image-space effects, the vignetting profile and its value, the gains.
+  ShutterRemap shutter_;
+  double vignetting_ = 0.0;
+  std::vector<float> vignette_;
+  std::vector<uint16_t> gains_;
+  double gains_for_ = -1.0;  // the gain `gains_` was made for (< 0: none yet)
 };
 
 OsMesaRenderer::~OsMesaRenderer() {
@@ -693,17 +715,51 @@ bool OsMesaRenderer::Draw(const Eigen::Isometry3d& optical_in_world, const Eigen
     for (size_t i = 0; i < view.size(); ++i) view[i] = static_cast<uint8_t>((blur_sum_[i] + n / 2) / n);
   }
   if (!CheckGl("rendering", error)) return false;
+  drawn_[next_slot_] = optical_in_world;
   *slot = next_slot_;
   next_slot_ = 1 - next_slot_;
   return true;
 }
 
-void OsMesaRenderer::Develop(int slot, const RenderSettings& settings, uint64_t noise_seed, std::vector<uint8_t>* rgb) {
+std::optional<ScenePlane> OsMesaRenderer::ParallaxPlane(const Eigen::Isometry3d& optical_in_world) const {
+  constexpr double kMinDistance = 0.05;  // metres before the façade
+  constexpr double kMinFacing = 0.1;     // cosine between the optical axis and the façade's inward normal
+  const double x = arena_.FacadeX();
+  if (optical_in_world.translation().x() > x - kMinDistance) return std::nullopt;
+  if (optical_in_world.linear().col(2).x() < kMinFacing) return std::nullopt;
+  return ScenePlane{Eigen::Vector3d::UnitX(), x};
+}
+
+void OsMesaRenderer::Develop(int slot, const RenderSettings& settings, const FrameEffects& effects,
+                             uint64_t noise_seed, std::vector<uint8_t>* rgb) {
   if (settings.noise_sigma > 0 && (!noise_ || noise_->sigma() != settings.noise_sigma)) {
     noise_.emplace(settings.noise_sigma);
   }
   rgb->resize(static_cast<size_t>(map_.width()) * map_.height() * 3);
-  map_.Apply(views_[slot].data(), settings.noise_sigma > 0 ? &*noise_ : nullptr, noise_seed, rgb->data());
+  const SensorNoise* noise = settings.noise_sigma > 0 ? &*noise_ : nullptr;
+  const bool shutter = settings.rolling_shutter_readout > 0 || (settings.image_motion_blur && settings.exposure_time > 0);
+  if (!shutter && !(settings.vignetting > 0) && effects.gain == 1.0) {
+    map_.Apply(views_[slot].data(), noise, noise_seed, rgb->data());
+    return;
+  }
+  ShutterFrame frame;
+  frame.drawn = drawn_[slot];
+  frame.motion = shutter ? effects.motion : nullptr;
+  frame.plane = ParallaxPlane(drawn_[slot]);
+  frame.readout = settings.rolling_shutter_readout;
+  frame.exposure = settings.image_motion_blur ? settings.exposure_time : 0.0;
+  frame.max_taps = settings.image_motion_blur_max_taps;
+  shutter_.Plan(frame);
+  if (settings.vignetting != vignetting_) {
+    vignetting_ = settings.vignetting;
+    vignette_ = VignettingProfile(camera_, vignetting_);
+    gains_for_ = -1.0;
+  }
+  if (effects.gain != gains_for_) {
+    MakeGains(vignette_, effects.gain, static_cast<size_t>(map_.width()) * map_.height(), &gains_);
+    gains_for_ = effects.gain;
+  }
+  shutter_.Apply(views_[slot].data(), gains_.data(), noise, noise_seed, rgb->data());
 }
 
 }  // namespace
@@ -718,14 +774,27 @@ bool Renderer::Render(const Eigen::Isometry3d& optical_in_world, const Eigen::Is
   return true;
 }
 
+int RenderMargin(const RenderSettings& s, double focal, double max_rate) {
+  const bool shutter = s.rolling_shutter_readout > 0 || (s.image_motion_blur && s.exposure_time > 0);
+  if (!shutter) return 0;
+  const double half_window = 0.5 * (s.rolling_shutter_readout + (s.image_motion_blur ? s.exposure_time : 0.0));
+  const double pixels = focal * std::tan(std::min(max_rate * half_window, 1.0)) + 2.0;
+  return static_cast<int>(std::min(std::ceil(pixels), 64.0));
+}
+
 std::unique_ptr<Renderer> MakeOsMesaRenderer(const Arena& arena, const CameraModel& camera, std::string* error) {
+  return MakeOsMesaRenderer(arena, camera, RendererOptions{}, error);
+}
+
+std::unique_ptr<Renderer> MakeOsMesaRenderer(const Arena& arena, const CameraModel& camera, const RendererOptions& options,
+                                             std::string* error) {
   DistortionMap map;
   std::string why;
-  if (!DistortionMap::Build(camera, 1.0, &map, &why)) {
+  if (!DistortionMap::Build(camera, 1.0, &map, &why, options.margin)) {
     SetError(error, why);
     return nullptr;
   }
-  auto renderer = std::make_unique<OsMesaRenderer>(arena, std::move(map));
+  auto renderer = std::make_unique<OsMesaRenderer>(arena, camera, std::move(map));
   if (!renderer->Init(error)) return nullptr;
   return renderer;
 }

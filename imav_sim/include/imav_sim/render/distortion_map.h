@@ -43,9 +43,12 @@ enum class RemapPath { kScalar, kSsse3, kAvx2 };
 class DistortionMap {
  public:
   // The map for `camera`: the pinhole view covers the source point of every output pixel with a
-  // one-pixel margin, at `scale` times the camera's focal lengths. False with a reason when the
-  // distortion cannot be inverted over the image or the sizes are unusable.
-  static bool Build(const CameraModel& camera, double scale, DistortionMap* map, std::string* error);
+  // one-pixel margin, and `margin` pixels more on every side (room for the image-space camera
+  // effects to sample beyond the still view: shutter_remap.h), at `scale` times the camera's focal
+  // lengths. False with a reason when the distortion cannot be inverted over the image or the
+  // sizes are unusable.
+  static bool Build(const CameraModel& camera, double scale, DistortionMap* map, std::string* error,
+                    int margin = 0);
 
   const PinholeView& pinhole() const { return pinhole_; }
   int width() const { return width_; }
@@ -71,6 +74,9 @@ class DistortionMap {
 
   // Where output pixel (u, v) samples the pinhole view, in pinhole pixels (for tests).
   Eigen::Vector2d Source(int u, int v) const;
+  // The same for every output pixel, unquantised, in pinhole pixels, row-major: u and v apart.
+  const std::vector<float>& SourceU() const { return source_u_; }
+  const std::vector<float>& SourceV() const { return source_v_; }
 
   static constexpr int kWeightBits = 6;
 
@@ -80,6 +86,7 @@ class DistortionMap {
   int width_ = 0, height_ = 0;
   PinholeView pinhole_;
   std::vector<Tap> taps_;
+  std::vector<float> source_u_, source_v_;
 };
 
 }  // namespace imav::sim
