@@ -8,6 +8,7 @@ add_library(imav_sim
   src/physics.cc
   src/reference_model.cc
   src/sensor_link.cc
+  src/camera_effects.cc
   src/sensor_profile.cc
   src/sensors.cc
   src/simulator.cc)
@@ -24,6 +25,7 @@ imav_strict(imav_sim_nodelets)
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(imav_sim_test
+    test/camera_effects_test.cc
     test/corner_truth_test.cc
     test/determinism_test.cc
     test/firmware_test.cc

@@ -43,6 +43,19 @@ std::string ValidateConfig(const SimulatorConfig& c) {
   if (!(c.firmware.yaw_rate_zeta > 0 && c.firmware.yaw_rate_zeta <= 1)) e << "yaw_rate_zeta must be in (0, 1]; ";
   if (!(c.firmware.vz_zeta > 0 && c.firmware.vz_zeta <= 1)) e << "vz_zeta must be in (0, 1]; ";
   if (c.render.motion_blur_samples < 1) e << "motion_blur_samples must be >= 1; ";
+  const RenderSettings& g = c.render;
+  if (!(g.rolling_shutter_readout >= 0 && g.rolling_shutter_readout < 1.0 / c.camera_rate)) {
+    e << "rolling_shutter_readout must be >= 0 and shorter than the camera period; ";
+  }
+  if ((g.rolling_shutter_readout > 0 || g.image_motion_blur) && g.motion_blur_samples > 1) {
+    e << "motion_blur_samples > 1 (sub-frames) does not combine with rolling_shutter_readout or image_motion_blur; ";
+  }
+  if (!(g.vignetting >= 0 && g.vignetting < 1)) e << "vignetting must be in [0, 1); ";
+  if (g.image_motion_blur_max_taps != 1 && g.image_motion_blur_max_taps != 2 && g.image_motion_blur_max_taps != 4 &&
+      g.image_motion_blur_max_taps != 8) {
+    e << "image_motion_blur_max_taps must be 1, 2, 4 or 8; ";
+  }
+  e << ValidateCameraEffects(c.lens, c.auto_exposure);
   if (!(c.render.exposure_time >= 0 && c.render.exposure_time < 1.0 / c.camera_rate)) {
     e << "exposure_time must be >= 0 and shorter than the camera period; ";
   }
@@ -67,6 +80,7 @@ void PeriodOutput::Clear() {
   notices.clear();
   has_frame = false;
   frame.corners.clear();
+  frame.motion.poses.clear();
   frame.rendered = false;
   frame.undeveloped = false;
   frame.render_error.clear();
@@ -76,6 +90,7 @@ Simulator::Simulator(const Arena& arena, const CameraModel& camera, const Camera
                      const SimulatorConfig& config, std::unique_ptr<Renderer> renderer)
     : arena_(arena),
       camera_(camera),
+      true_camera_(camera),
       mount_(mount),
       config_(config),
       renderer_(std::move(renderer)),
@@ -90,14 +105,28 @@ Simulator::Simulator(const Arena& arena, const CameraModel& camera, const Camera
       sonar_schedule_(config.sonar.rate, config.physics_rate),
       navdata_schedule_(config.navdata.rate, config.physics_rate),
       gt_schedule_(config.ground_truth_rate, config.physics_rate),
-      camera_schedule_(config.camera_rate, config.physics_rate) {
+      camera_schedule_(config.camera_rate, config.physics_rate),
+      auto_exposure_(config.auto_exposure, config.camera_rate) {
+  if (config.lens.kind != LensParams::Kind::kNominal) {
+    const TrueLens lens = DrawTrueLens(camera, mount, config.lens, config.seed);
+    true_camera_ = lens.camera;
+    mount_ = lens.mount;
+  }
   physics_.SetPose(StartPosition(config), Eigen::Quaterniond(Eigen::AngleAxisd(config.start_yaw, Eigen::Vector3d::UnitZ())));
   // Motion blur integrates over exposure_time ending at the camera instant: an even number of
   // steps, so the exposure's mid-time (the image stamp) falls on a step.
   if (config.render.motion_blur_samples > 1 && config.render.exposure_time > 0) {
     exposure_steps_ = 2 * static_cast<int>(std::lround(config.render.exposure_time / (2 * dt_)));
   }
-  optical_history_.assign(exposure_steps_ + 1, OpticalInWorld());
+  // A rolling shutter or the image motion blur need the poses over the frame's window: from the
+  // first row's exposure start to the last row's end, which is the camera instant; an even number
+  // of steps, so the image stamp (the window's middle) falls on a step.
+  const RenderSettings& g = config.render;
+  const double window = g.rolling_shutter_readout + (g.image_motion_blur ? g.exposure_time : 0.0);
+  if (g.rolling_shutter_readout > 0 || (g.image_motion_blur && g.exposure_time > 0)) {
+    shutter_steps_ = 2 * std::max(1, static_cast<int>(std::ceil(window / (2 * dt_) - 1e-9)));
+  }
+  optical_history_.assign(std::max(exposure_steps_, shutter_steps_) + 1, OpticalInWorld());
   last_imu_.orientation = physics_.State().orientation;
 }
 
@@ -162,7 +191,7 @@ void Simulator::Step(PeriodOutput* out) {
                            FlightStateName(firmware_.State()));
   }
   if (IsAirborne(firmware_.State())) battery_ = std::max(0.0, battery_ - config_.navdata.battery_drain * dt_);
-  if (exposure_steps_ > 0) optical_history_[step_ % optical_history_.size()] = OpticalInWorld();
+  if (exposure_steps_ > 0 || shutter_steps_ > 0) optical_history_[step_ % optical_history_.size()] = OpticalInWorld();
   SampleSensors(out);
   camera_due_ = camera_schedule_.Due(step_);
 }
@@ -221,6 +250,7 @@ void Simulator::RunPeriod(PeriodOutput* out) {
 }
 
 void Simulator::CaptureFrame(PeriodOutput* out) {
+  if (shutter_steps_ > 0) return CaptureShutterFrame(out);
   const size_t n = optical_history_.size();
   const Eigen::Isometry3d end = OpticalInWorld();
   const Eigen::Isometry3d start = exposure_steps_ > 0 ? optical_history_[(step_ + 1) % n] : end;
@@ -230,7 +260,7 @@ void Simulator::CaptureFrame(PeriodOutput* out) {
   f.index = static_cast<uint64_t>(camera_schedule_.Count());
   f.stamp = static_cast<double>(step_ - exposure_steps_ / 2) * dt_;
   f.optical_in_world = mid;
-  f.corners = ProjectCorners(arena_, camera_, mid);
+  f.corners = ProjectCorners(arena_, true_camera_, mid);
   if (renderer_) {
     f.noise_seed = MixSeed(config_.seed, kRenderNoiseStream + f.index);
     f.rendered = renderer_->Draw(end, start, config_.render, &f.slot, &f.render_error);
@@ -239,9 +269,43 @@ void Simulator::CaptureFrame(PeriodOutput* out) {
   }
 }
 
+void Simulator::CaptureShutterFrame(PeriodOutput* out) {
+  // The window's poses, oldest first; steps before the start hold the start pose.
+  const size_t n = optical_history_.size();
+  CameraFrame& f = out->frame;
+  out->has_frame = true;
+  f.index = static_cast<uint64_t>(camera_schedule_.Count());
+  f.stamp = static_cast<double>(step_ - shutter_steps_ / 2) * dt_;
+  f.motion.reference_time = f.stamp;
+  f.motion.start = static_cast<double>(step_ - shutter_steps_) * dt_;
+  f.motion.step = dt_;
+  f.motion.poses.resize(static_cast<size_t>(shutter_steps_) + 1);
+  for (int j = 0; j <= shutter_steps_; ++j) {
+    const int64_t s = std::max<int64_t>(step_ - shutter_steps_ + j, 0);
+    f.motion.poses[j] = optical_history_[static_cast<size_t>(s) % n];
+  }
+  const Eigen::Isometry3d mid = f.motion.poses[shutter_steps_ / 2];
+  f.optical_in_world = mid;
+  const ExposureMotion& motion = f.motion;
+  f.corners = config_.render.rolling_shutter_readout > 0
+                  ? ProjectCornersRollingShutter(arena_, true_camera_, f.stamp, config_.render.rolling_shutter_readout,
+                                                 [&motion](double t) { return motion.At(t); })
+                  : ProjectCorners(arena_, true_camera_, mid);
+  if (renderer_) {
+    f.noise_seed = MixSeed(config_.seed, kRenderNoiseStream + f.index);
+    f.rendered = renderer_->Draw(mid, mid, config_.render, &f.slot, &f.render_error);
+    f.undeveloped = f.rendered;
+    if (!config_.develop_later) Develop(&f);
+  }
+}
+
 void Simulator::Develop(CameraFrame* frame) {
   if (!frame->undeveloped) return;
-  renderer_->Develop(frame->slot, config_.render, frame->noise_seed, &frame->rgb);
+  FrameEffects effects;
+  effects.motion = frame->motion.poses.empty() ? nullptr : &frame->motion;
+  effects.gain = auto_exposure_.Gain();
+  renderer_->Develop(frame->slot, config_.render, effects, frame->noise_seed, &frame->rgb);
+  if (config_.auto_exposure.enabled) auto_exposure_.Observe(frame->rgb, true_camera_.width, true_camera_.height);
   frame->undeveloped = false;
 }
 

@@ -346,9 +346,15 @@ class SimulatorNodelet : public Module {
 
   void Run() {
     std::unique_ptr<Renderer> renderer;
+    // The images are made through the true lens (the simulator projects its ground-truth corners
+    // through the same one); camera_info stays the nominal calibration.
+    const TrueLens lens = DrawTrueLens(camera_, mount_, settings_.config.lens, settings_.config.seed);
+    if (settings_.config.lens.kind != LensParams::Kind::kNominal) LogTrueLens(lens);
     if (settings_.render) {
       std::string error;
-      renderer = MakeOsMesaRenderer(arena_, camera_, &error);  // in this thread: the GL context lives here
+      RendererOptions options;
+      options.margin = RenderMargin(settings_.config.render, std::max(lens.camera.K(0, 0), lens.camera.K(1, 1)));
+      renderer = MakeOsMesaRenderer(arena_, lens.camera, options, &error);  // in this thread: the GL context lives here
       if (!renderer) NODELET_ERROR("no camera images: the renderer failed: %s", error.c_str());
     }
     // The images are made on the publisher thread, while the next period is stepped and drawn.
@@ -379,6 +385,16 @@ class SimulatorNodelet : public Module {
     }
     publish_cv_.notify_all();
     publisher.join();
+  }
+
+  void LogTrueLens(const TrueLens& lens) {
+    const CameraModel& c = lens.camera;
+    const Eigen::Vector3d rpy =
+        RollPitchYaw(mount_.base_to_camera_link.linear().transpose() * lens.mount.base_to_camera_link.linear()) * 180.0 / M_PI;
+    NODELET_INFO("lens %s: the images are made through fx %.2f fy %.2f cx %.2f cy %.2f k1 %.4f k2 %.4f p1 %.4f p2 %.4f, "
+                 "the camera link turned by roll %.3f pitch %.3f yaw %.3f deg; camera_info and the mount stay nominal",
+                 LensKindName(settings_.config.lens.kind), c.K(0, 0), c.K(1, 1), c.K(0, 2), c.K(1, 2), c.D[0], c.D[1],
+                 c.D[2], c.D[3], rpy.x(), rpy.y(), rpy.z());
   }
 
   // The simulation thread's loop, one camera period at a time, until shutdown.

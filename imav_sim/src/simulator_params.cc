@@ -188,6 +188,25 @@ bool ReadSettings(const ros::NodeHandle& pnh, NodeletSettings* s, std::string* l
   r.Get("motion_blur_samples", &g.motion_blur_samples);
   r.Get("exposure_time", &g.exposure_time);
   r.Get("distractors", &s->distractors);
+  // The camera as it really is (camera_effects.h, render/shutter_remap.h).
+  r.Get("image_motion_blur", &g.image_motion_blur);
+  r.Get("image_motion_blur_max_taps", &g.image_motion_blur_max_taps);
+  r.Get("rolling_shutter_readout", &g.rolling_shutter_readout);
+  r.Get("vignetting", &g.vignetting);
+  AutoExposureParams& a = c.auto_exposure;
+  r.Get("auto_exposure", &a.enabled);
+  r.Get("auto_exposure_target", &a.target);
+  r.Get("auto_exposure_time_constant", &a.time_constant);
+  r.Get("auto_exposure_min_gain", &a.min_gain);
+  r.Get("auto_exposure_max_gain", &a.max_gain);
+  LensParams& lens = c.lens;
+  std::string lens_name = LensKindName(lens.kind);
+  r.Get("lens", &lens_name);
+  if (!ParseLensKind(lens_name, &lens.kind)) e << "lens must be nominal, drawn or driver_published, got '" << lens_name << "'; ";
+  r.Get("lens_focal_error", &lens.focal_error);
+  r.Get("lens_centre_error", &lens.centre_error);
+  r.Get("lens_k1_error", &lens.k1_error);
+  r.Deg("lens_mount_error_deg", &lens.mount_error);
 
   e << ValidateConfig(c);
   *log = l.str();

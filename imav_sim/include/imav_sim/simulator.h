@@ -21,6 +21,7 @@
 #include "imav_common/camera_model.h"
 #include "imav_sim/airframe.h"
 #include "imav_sim/body_state.h"
+#include "imav_sim/camera_effects.h"
 #include "imav_sim/corner_truth.h"
 #include "imav_sim/firmware.h"
 #include "imav_sim/physics.h"
@@ -37,6 +38,8 @@ struct SimulatorConfig {
   SonarParams sonar;
   NavdataParams navdata;
   RenderSettings render;
+  LensParams lens;                    // the true lens and mount against the nominal ones
+  AutoExposureParams auto_exposure;
   double physics_rate = 1000.0;       // Hz, fixed ODE step
   double camera_rate = 30.0;          // Hz: also the lockstep period
   double ground_truth_rate = 100.0;   // Hz
@@ -72,10 +75,13 @@ struct CollisionEvent {
 };
 
 struct CameraFrame {
-  double stamp = 0.0;                    // exposure mid-time
+  double stamp = 0.0;                    // exposure mid-time (of the middle row, with a rolling shutter)
   uint64_t index = 0;                    // 1, 2, ...
   Eigen::Isometry3d optical_in_world = Eigen::Isometry3d::Identity();  // true pose at `stamp`
-  std::vector<LandmarkTruth> corners;
+  // Rolling shutter or image motion blur: the true optical poses over the frame's exposures,
+  // every physics step (empty without them).
+  ExposureMotion motion;
+  std::vector<LandmarkTruth> corners;    // through the true lens; with a rolling shutter each at its row's time
   bool rendered = false;
   std::vector<uint8_t> rgb;              // width * height * 3, rows top-down, when rendered (and developed)
   bool undeveloped = false;              // develop_later: drawn, the image still to be made
@@ -133,7 +139,10 @@ class Simulator {
   uint32_t CollisionCount() const { return collisions_; }
   const Firmware& OnboardController() const { return firmware_; }
   const SimulatorConfig& Config() const { return config_; }
-  const CameraModel& Camera() const { return camera_; }
+  const CameraModel& Camera() const { return camera_; }        // the nominal calibration (published)
+  const CameraModel& TrueCamera() const { return true_camera_; }  // the lens the images are made through
+  const CameraMount& TrueMount() const { return mount_; }
+  double ExposureGain() const { return auto_exposure_.Gain(); }  // the auto-exposure's, for the next frame
   bool HasRenderer() const { return renderer_ != nullptr; }
 
  private:
@@ -141,10 +150,12 @@ class Simulator {
   void HandleContacts(const std::vector<ContactBegin>& begun, FlightState before, PeriodOutput* out);
   void SampleSensors(PeriodOutput* out);
   void CaptureFrame(PeriodOutput* out);
+  void CaptureShutterFrame(PeriodOutput* out);
 
   Arena arena_;
-  CameraModel camera_;
-  CameraMount mount_;
+  CameraModel camera_;       // nominal
+  CameraModel true_camera_;  // the lens (DrawTrueLens)
+  CameraMount mount_;        // the true mount
   SimulatorConfig config_;
   std::unique_ptr<Renderer> renderer_;
   double dt_;
@@ -163,7 +174,9 @@ class Simulator {
   double last_imu_time_ = 0.0;
   ImuSample last_imu_;
   std::vector<Eigen::Isometry3d> optical_history_;  // ring: optical pose of the last steps (motion blur)
-  int exposure_steps_ = 0;
+  int exposure_steps_ = 0;   // sub-frame motion blur: the exposure, in steps
+  int shutter_steps_ = 0;    // rolling shutter or image motion blur: the frame's window, in steps
+  AutoExposure auto_exposure_;  // Develop's alone
   std::vector<ContactBegin> begun_;
   std::deque<std::pair<int64_t, FirmwareRequest>> requests_;  // due step, request
 };
