@@ -63,6 +63,31 @@ bool ApplySensorProfile(const std::string& name, SimulatorConfig* config, LinkPa
   // nearer surface, or not at all half of the time (assumed).
   config->sonar.solids = true;
   config->sonar.edge_dropout = 0.5;
+
+  // The camera (docs/background/ardrone.md, Sensors; no public source gives its readout or its
+  // exposure control, so those figures are assumed, each with why it is plausible).
+  RenderSettings& r = config->render;
+  // A CMOS sensor read row by row: 720p streamed at 30 frames/s, its rows read over most of the
+  // 33 ms frame period, the rest vertical blanking: 27 ms (assumed; 80 % of the period).
+  r.rolling_shutter_readout = 0.027;
+  // Indoors the auto-exposure keeps the shutter open long: 10 ms (assumed; 1/100 s, an indoor
+  // webcam's usual exposure), and the picture blurs while the drone moves, as the driver's FAQ
+  // says it does (there of the bit rate, which the codec adds).
+  r.exposure_time = 0.010;
+  r.image_motion_blur = true;
+  // A 92-degree wide-angle lens (Parrot's figure) on a small sensor: the corners get 30 % less
+  // light (assumed; the cos^4 law alone would take 60 %, which lens design usually halves).
+  r.vignetting = 0.30;
+  // The firmware's auto-exposure follows the scene in about a third of a second (assumed; webcam
+  // auto-exposure settles within a second), its gain within [0.5, 2] (assumed).
+  config->auto_exposure.enabled = true;
+  config->auto_exposure.time_constant = 0.3;
+  config->auto_exposure.min_gain = 0.5;
+  config->auto_exposure.max_gain = 2.0;
+  // The calibration the stack uses is Aerostack's; the drone's own lens is off by a careful
+  // user's calibration error, drawn per flight (camera_effects.h, LensParams::Kind::kDrawn; the
+  // bounds are what a checkerboard calibration of a 640x360 camera leaves: assumed).
+  config->lens.kind = LensParams::Kind::kDrawn;
   return true;
 }
 
