@@ -18,6 +18,7 @@
   <arg name="exit_when_done" default="true" doc="the mission shuts the launch down when it ends (rostests set false)"/>
   <!-- The sensors -->
   <arg name="sensor_profile" default="ideal" doc="ideal (every stream at the instant it describes, at once) or ardrone2 (the real drone through its driver: late, stamped on arrival); the EKF loads the matching interface file, imav_ekf/config/PROFILE.yaml"/>
+  <arg name="lens" default="" doc="the simulated camera's true lens (camera_info stays our calibration): empty = the profile's (ideal nominal, ardrone2 drawn per flight from the seed), nominal, drawn, or driver_published (ardrone_autonomy's published calibration: a stress case)"/>
   <!-- Estimation -->
   <arg name="pnp_methods" default="[iterative, epnp, rpnp, refined]" doc="the PnP methods run side by side on every frame (a YAML list)"/>
   <arg name="pnp_method" default="refined" doc="the PnP method whose pose the EKF fuses (one of pnp_methods)"/>
@@ -108,6 +109,7 @@
     <param name="camera_info_file" value="$(find imav_common)/config/ardrone_front.yaml"/>
     <param name="camera_mount_file" value="$(find imav_common)/config/front_camera_mount.yaml"/>
     <param name="sensor_profile" value="$(arg sensor_profile)"/>
+    <param if="$(eval arg('lens') != '')" name="lens" value="$(arg lens)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="start_x" value="$(arg start_x)"/>
     <param name="start_y" value="$(arg start_y)"/>
