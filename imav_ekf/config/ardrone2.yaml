@@ -13,3 +13,11 @@ altitude_delay: 0.025   # s: the ultrasound, in the same navdata packet as the a
 pose_delay: 0.100       # s: 25 ms plus the video's 75 ms after the attitude
 pose_time_sigma: 0.020  # s: the video's delay varies (40-500 ms seen); the pose's moment is known
                         # to about this once pose_delay is taken off (assumed for the usual case)
+# A real camera's calibration is never exact: a careful checkerboard calibration of a 640x360
+# camera leaves its principal point a few pixels off (about 0.5 deg) and its focal length about
+# 1 % off, and the camera's mount in the hull is known to about 0.5 deg. Those errors are the
+# same in every frame, so the corners' own noise (which the PnP covariance carries) does not
+# cover them; the poses carry them as a floor: about 1 deg of attitude (uniform within 1 deg:
+# 0.6 deg one sigma, 0.01 rad) and, from 3 to 8 m, 3 to 14 cm of position (0.06 m).
+pose_position_sigma_floor: 0.06    # m (the filter's default 0.02 assumes an exact calibration)
+pose_orientation_sigma_floor: 0.01 # rad (default 0.005)
