@@ -139,7 +139,7 @@ distractors: false         # red and blue objects that are not frames
 # them); ardrone2 turns each on with the value in its comment. Each can be set on its own.
 image_motion_blur: false   # true: each pixel averages its ray's light over exposure_time, from one
                            # Draw (image space, along the motion: shutter_remap.h; ardrone2 true)
-image_motion_blur_max_taps: 8  # samples per pixel along the motion at most: 1, 2, 4 or 8 (fewer
+image_motion_blur_max_taps: 8  # samples per pixel along the motion at most: 1, 2, 4 or 8 (ardrone2 4; fewer
                            # when the blur is shorter: one per pixel of its length)
 rolling_shutter_readout: 0.0   # s from the first row's exposure mid-time to the last's, shorter
                            # than the camera period (ardrone2 0.027); the image stamp is then the

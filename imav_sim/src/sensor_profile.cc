@@ -75,6 +75,9 @@ bool ApplySensorProfile(const std::string& name, SimulatorConfig* config, LinkPa
   // says it does (there of the bit rate, which the codec adds).
   r.exposure_time = 0.010;
   r.image_motion_blur = true;
+  // Its kernel at most 4 samples along the motion: one per pixel of blur up to 4 px (1 rad/s of
+  // turn near the image's centre), sparser beyond; 8 costs twice as much per frame in a turn.
+  r.image_motion_blur_max_taps = 4;
   // A 92-degree wide-angle lens (Parrot's figure) on a small sensor: the corners get 30 % less
   // light (assumed; the cos^4 law alone would take 60 %, which lens design usually halves).
   r.vignetting = 0.30;

@@ -134,72 +134,78 @@ TEST_F(ShutterTest, MatchesTheSubFrameReference) {
     s.image_motion_blur = c.exposure > 0;
     const double half = 0.5 * (c.readout + c.exposure) + 0.002;
     const ExposureMotion motion = SteadyMotion(reference, c.omega, c.velocity, half);
-    const Image fast = Fast(motion, s);
     const Image ref = Reference(motion, c.readout, c.exposure);
     Image still{m_.camera.width, m_.camera.height, {}};
     std::string error;
     ASSERT_TRUE(plain_->Render(reference, reference, test::NoiseFree(), 1, &still.rgb, &error)) << error;
     const std::vector<LandmarkTruth> truth = ProjectCornersRollingShutter(
         m_.arena, m_.camera, 0.0, c.readout, [&](double t) { return motion.At(t); });
-    for (const Landmark* lm : m_.arena.Landmarks()) {
-      test::MeasuredFrame a, b, z;
-      std::string why;
-      ASSERT_TRUE(test::MeasureFrame(fast, m_.camera, lm->id == "door", &a, &why)) << lm->id << ": " << why;
-      ASSERT_TRUE(test::MeasureFrame(ref, m_.camera, lm->id == "door", &b, &why)) << lm->id << ": " << why;
-      ASSERT_TRUE(test::MeasureFrame(still, m_.camera, lm->id == "door", &z, &why)) << lm->id << ": " << why;
-      const LandmarkTruth* t = nullptr;
-      for (const LandmarkTruth& x : truth) t = x.id == lm->id ? &x : t;
-      ASSERT_NE(t, nullptr);
-      double worst = 0, moved = 0, off_truth = 0;
-      for (int k = 0; k < 4; ++k) {
-        worst = std::max(worst, (a.corners[k] - b.corners[k]).norm());
-        moved = std::max(moved, (b.corners[k] - z.corners[k]).norm());
-        off_truth = std::max(off_truth, (b.corners[k] - t->raw[k]).norm());
+    // The blur's kernel at most 8 samples (the default) and 4 (the ardrone2 profile's).
+    for (const int max_taps : {8, 4}) {
+      SCOPED_TRACE(max_taps);
+      s.image_motion_blur_max_taps = max_taps;
+      const Image fast = Fast(motion, s);
+      for (const Landmark* lm : m_.arena.Landmarks()) {
+        test::MeasuredFrame a, b, z;
+        std::string why;
+        ASSERT_TRUE(test::MeasureFrame(fast, m_.camera, lm->id == "door", &a, &why)) << lm->id << ": " << why;
+        ASSERT_TRUE(test::MeasureFrame(ref, m_.camera, lm->id == "door", &b, &why)) << lm->id << ": " << why;
+        ASSERT_TRUE(test::MeasureFrame(still, m_.camera, lm->id == "door", &z, &why)) << lm->id << ": " << why;
+        const LandmarkTruth* t = nullptr;
+        for (const LandmarkTruth& x : truth) t = x.id == lm->id ? &x : t;
+        ASSERT_NE(t, nullptr);
+        double worst = 0, moved = 0, off_truth = 0;
+        for (int k = 0; k < 4; ++k) {
+          worst = std::max(worst, (a.corners[k] - b.corners[k]).norm());
+          moved = std::max(moved, (b.corners[k] - z.corners[k]).norm());
+          off_truth = std::max(off_truth, (b.corners[k] - t->raw[k]).norm());
+        }
+        std::cout << c.name << ", " << max_taps << " taps at most, " << lm->id << ": fast vs reference " << worst
+                  << " px, reference vs still " << moved << " px, reference vs truth " << off_truth << " px\n";
+        EXPECT_LT(worst, 0.25) << lm->id;
+        EXPECT_LT(off_truth, 0.5) << lm->id;
+        if (c.readout > 0 && lm->id == "door") {
+          EXPECT_GT(moved, 2.0);
+        }
       }
-      std::cout << c.name << " " << lm->id << ": fast vs reference " << worst << " px, reference vs still " << moved
-                << " px, reference vs truth " << off_truth << " px\n";
-      EXPECT_LT(worst, 0.25) << lm->id;
-      EXPECT_LT(off_truth, 0.5) << lm->id;
-      if (c.readout > 0 && lm->id == "door") {
-        EXPECT_GT(moved, 2.0);
-      }
-    }
-    if (c.exposure > 0) {
-      // The blur itself: around the frames, the image is the reference's within a grey level or
-      // two, where the same frame without blur is off by many.
-      RenderSettings sharp_settings = s;
-      sharp_settings.image_motion_blur = false;
-      const Image sharp = Fast(motion, sharp_settings);
-      double fast_err = 0, sharp_err = 0;
-      size_t n = 0;
-      for (const LandmarkTruth& t : truth) {
-        Eigen::Vector2d lo = t.raw[0], hi = t.raw[0];
-        for (const auto& p : t.raw) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-        for (int v = std::max(0, int(lo.y()) - 8); v <= std::min(m_.camera.height - 1, int(hi.y()) + 8); ++v) {
-          for (int u = std::max(0, int(lo.x()) - 8); u <= std::min(m_.camera.width - 1, int(hi.x()) + 8); ++u) {
-            // The bars and their blurred edges: where any of the three shows the frames' colour.
-            double colour = 0;
-            for (const Image* im : {&fast, &sharp, &ref}) colour = std::max({colour, std::abs(im->O1(u, v)), std::abs(im->O2(u, v))});
-            if (colour < 10) continue;
-            for (int k = 0; k < 3; ++k) {
-              const double r = ref.At(u, v)[k];
-              fast_err += std::pow(fast.At(u, v)[k] - r, 2), sharp_err += std::pow(sharp.At(u, v)[k] - r, 2), ++n;
+      if (c.exposure > 0) {
+        // The blur itself: around the frames, the image is the reference's within a grey level or
+        // two, where the same frame without blur is off by many.
+        RenderSettings sharp_settings = s;
+        sharp_settings.image_motion_blur = false;
+        const Image sharp = Fast(motion, sharp_settings);
+        double fast_err = 0, sharp_err = 0;
+        size_t n = 0;
+        for (const LandmarkTruth& t : truth) {
+          Eigen::Vector2d lo = t.raw[0], hi = t.raw[0];
+          for (const auto& p : t.raw) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+          for (int v = std::max(0, int(lo.y()) - 8); v <= std::min(m_.camera.height - 1, int(hi.y()) + 8); ++v) {
+            for (int u = std::max(0, int(lo.x()) - 8); u <= std::min(m_.camera.width - 1, int(hi.x()) + 8); ++u) {
+              // The bars and their blurred edges: where any of the three shows the frames' colour.
+              double colour = 0;
+              for (const Image* im : {&fast, &sharp, &ref}) colour = std::max({colour, std::abs(im->O1(u, v)), std::abs(im->O2(u, v))});
+              if (colour < 10) continue;
+              for (int k = 0; k < 3; ++k) {
+                const double r = ref.At(u, v)[k];
+                fast_err += std::pow(fast.At(u, v)[k] - r, 2), sharp_err += std::pow(sharp.At(u, v)[k] - r, 2), ++n;
+              }
             }
           }
         }
-      }
-      fast_err = std::sqrt(fast_err / n), sharp_err = std::sqrt(sharp_err / n);
-      std::cout << c.name << ": RMS around the frames, blurred " << fast_err << ", unblurred " << sharp_err << " grey levels\n";
-      // Resampling an anti-aliased edge at a shifted phase (the drawn view's grid against each
-      // sub-frame's own) differs from drawing it there by up to a quarter of its contrast at single
-      // pixels: a floor of a few grey levels RMS on the bars, which the unblurred image shows as
-      // well. The blur must never make the image further from the reference, and where it is
-      // long (over 3 px: the rotations about the image axes here) it must take away three quarters
-      // of the difference at least.
-      EXPECT_LE(fast_err, sharp_err);
-      const double blur_px = std::hypot(c.omega.x(), c.omega.y()) * c.exposure * m_.camera.K(0, 0);
-      if (blur_px > 3.0) {
-        EXPECT_LT(fast_err, 0.25 * sharp_err);
+        fast_err = std::sqrt(fast_err / n), sharp_err = std::sqrt(sharp_err / n);
+        std::cout << c.name << ", " << max_taps << " taps at most: RMS around the frames, blurred " << fast_err
+                  << ", unblurred " << sharp_err << " grey levels\n";
+        // Resampling an anti-aliased edge at a shifted phase (the drawn view's grid against each
+        // sub-frame's own) differs from drawing it there by up to a quarter of its contrast at single
+        // pixels: a floor of a few grey levels RMS on the bars, which the unblurred image shows as
+        // well. The blur must never make the image further from the reference, and where it is
+        // long (over 3 px: the rotations about the image axes here) it must take away three quarters
+        // of the difference at least.
+        EXPECT_LE(fast_err, sharp_err);
+        const double blur_px = std::hypot(c.omega.x(), c.omega.y()) * c.exposure * m_.camera.K(0, 0);
+        if (blur_px > 3.0) {
+          EXPECT_LT(fast_err, 0.25 * sharp_err);
+        }
       }
     }
   }
