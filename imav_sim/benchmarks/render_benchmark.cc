@@ -79,9 +79,65 @@ void BM_DistortionRemap(benchmark::State& state) {
   }
 }
 
+// A frame with the camera effects (render/shutter_remap.h) at the take-off view. state.range(0)
+// picks them: 0 none (the plain renderer: BM_RenderFrameWithNoise's frame); 1 rolling shutter;
+// 2 image motion blur, up to 8 taps; 3 vignetting; 4 an auto-exposure gain of 1.2; 5 all of them,
+// as the ardrone2 profile has them (up to 4 taps). state.range(1) the motion: 0 hovering
+// (0.1 rad/s of yaw); 1 a manoeuvre (0.5 rad/s of yaw, 0.3 of pitch and 1 m/s forward); 2 fast
+// (1.5 rad/s of yaw). The renderer has the margin the ardrone2 settings need whenever an effect
+// that moves pixels is on.
+void BM_RenderFrameEffects(benchmark::State& state) {
+  RenderSettings settings;
+  const int effect = static_cast<int>(state.range(0));
+  if (effect == 1 || effect == 5) settings.rolling_shutter_readout = 0.027;
+  if (effect == 2 || effect == 5) settings.image_motion_blur = true, settings.exposure_time = 0.010;
+  if (effect == 3 || effect == 5) settings.vignetting = 0.3;
+  if (effect == 5) settings.image_motion_blur_max_taps = 4;
+  imav::sim::FrameEffects effects;
+  if (effect == 4 || effect == 5) effects.gain = 1.2;
+  const imav::CameraModel camera = imav::LoadCameraInfoYaml(imav::DefaultCameraInfoPath());
+  imav::sim::RendererOptions options;
+  options.margin = imav::sim::RenderMargin(settings, camera.K(0, 0));
+  std::string error;
+  auto renderer = imav::sim::MakeOsMesaRenderer(imav::LoadArena(imav::DefaultArenaPath()), camera, options, &error);
+  if (!renderer) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  const Eigen::Isometry3d pose = TakeoffView();
+  const Eigen::Vector3d rates[3] = {{0, -0.1, 0}, {-0.3, -0.5, 0}, {0, -1.5, 0}};  // optical frame
+  const Eigen::Vector3d velocity = state.range(1) == 1 ? Eigen::Vector3d(1, 0, 0) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d omega = rates[state.range(1)];
+  imav::sim::ExposureMotion motion;
+  motion.start = -0.02, motion.step = 0.001;
+  for (int i = 0; i <= 40; ++i) {
+    const double t = motion.start + i * motion.step;
+    Eigen::Isometry3d p = pose;
+    p.linear() = pose.linear() * Eigen::AngleAxisd(omega.norm() * t, omega.normalized()).toRotationMatrix();
+    p.translation() += velocity * t;
+    motion.poses.push_back(p);
+  }
+  effects.motion = &motion;
+  std::vector<uint8_t> rgb;
+  uint64_t seed = 0;
+  for (auto _ : state) {
+    int slot = 0;
+    if (!renderer->Draw(pose, pose, settings, &slot, &error)) {
+      state.SkipWithError(error.c_str());
+      return;
+    }
+    renderer->Develop(slot, settings, effects, ++seed, &rgb);
+    benchmark::DoNotOptimize(rgb.data());
+  }
+}
+
 BENCHMARK(BM_RenderFrameNoNoise)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_RenderFrameWithNoise)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_RenderFrameNearFacade)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_RenderFrameEffects)
+    ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1, 2}})
+    ->ArgNames({"effect", "motion"})
+    ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_DistortionRemap)
     ->ArgsProduct({{0, 2}, {-1, 0, 1, 2}})
     ->ArgNames({"sigma", "path"})
