@@ -40,7 +40,7 @@
   <arg name="record_images" default="false" doc="also record the camera images (large)"/>
   <arg name="record_topics" default="/clock /tf /tf_static /cmd_vel /ardrone/takeoff /ardrone/land /ardrone/imu
     /ardrone/navdata /ardrone/sonar_height /ardrone/front/camera_info /ground_truth/state /ground_truth/corners
-    /sim/collision /detector/landmarks /pnp/frame /ekf/odom /ekf/status /mission/state /arena/markers"
+    /ground_truth/image_time /sim/collision /detector/landmarks /pnp/frame /ekf/odom /ekf/status /mission/state /arena/markers"
     doc="what record:=true records, by name (pnp/frame holds every method's estimate); /sim/tick is always recorded, last"/>
 
   <param name="/use_sim_time" value="true"/>

@@ -57,6 +57,11 @@ if(CATKIN_ENABLE_TESTING)
   imav_strict(simulator_bad_input_rostest)
 endif()
 
+# The true lens and mount of a flight, for judging a calibration (imav_calibrate's flight test).
+add_executable(true_lens src/true_lens_main.cc)
+target_link_libraries(true_lens imav_sim)
+imav_strict(true_lens)
+
 # Benchmarks: per-step costs (Google Benchmark) and the whole core's real-time factor.
 find_package(benchmark REQUIRED)
 add_executable(imav_sim_benchmark benchmarks/sim_benchmark.cc)

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <memory>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -67,35 +68,24 @@ struct AttitudePrior {
   }
 };
 
-// A frame's body pose from its corners alone, with the nominal lens: IPPE (the corners are
-// coplanar), then OpenCV's iterative refinement.
+// A weak prior on the intrinsics, around the nominal lens: what any lens of this camera model is
+// (focal lengths within 5 %, principal point within 40 px, distortion within a few tenths). It
+// keeps a flight of too few or too similar views from wandering into a degenerate lens, and moves
+// a well-observed fit by a negligible share (the data's sigmas are ~1 px on a prior of 28-40 px).
+struct IntrinsicsPrior {
+  std::array<double, kIntrinsics> nominal, sigma;
+  template <typename T>
+  bool operator()(const T* q, T* residual) const {
+    for (int i = 0; i < kIntrinsics; ++i) residual[i] = (q[i] - nominal[i]) / sigma[i];
+    return true;
+  }
+};
+
+// A frame's body pose from its corners alone, with the nominal lens.
 bool InitialPose(const CameraModel& camera, const CameraMount& mount, const CalibrationFrame& f, double* pose) {
-  std::vector<cv::Point3d> object;
-  std::vector<cv::Point2d> image;
-  for (const auto& c : f.corners) {
-    object.emplace_back(c.world.x(), c.world.y(), c.world.z());
-    image.emplace_back(c.px.x(), c.px.y());
-  }
-  cv::Mat k, d(1, 5, CV_64F);
-  cv::eigen2cv(camera.K, k);
-  for (int i = 0; i < 5; ++i) d.at<double>(i) = camera.D[i];
-  cv::Mat rvec, tvec;
-  try {
-    if (!cv::solvePnP(object, image, k, d, rvec, tvec, false, cv::SOLVEPNP_IPPE)) return false;
-    cv::solvePnP(object, image, k, d, rvec, tvec, true, cv::SOLVEPNP_ITERATIVE);
-  } catch (const cv::Exception&) {
-    return false;
-  }
-  cv::Mat r;
-  cv::Rodrigues(rvec, r);
-  Eigen::Matrix3d optical_from_world;
-  Eigen::Vector3d t;
-  cv::cv2eigen(r, optical_from_world);
-  cv::cv2eigen(tvec, t);
-  Eigen::Isometry3d ow = Eigen::Isometry3d::Identity();
-  ow.linear() = optical_from_world;
-  ow.translation() = t;
-  const Eigen::Isometry3d world_from_base = ow.inverse() * mount.BaseToOptical().inverse();
+  Eigen::Isometry3d world_from_optical;
+  if (!SolveFramePose(camera, f, &world_from_optical)) return false;
+  const Eigen::Isometry3d world_from_base = world_from_optical * mount.BaseToOptical().inverse();
   const Eigen::Vector3d a = BodyAngles(world_from_base.linear());
   pose[0] = world_from_base.translation().x();
   pose[1] = world_from_base.translation().y();
@@ -156,6 +146,13 @@ void Solve(Problem* p, const CameraModel& nominal, const CameraMount& nominal_mo
                                 nullptr, p->poses[i].data());
     }
   }
+  IntrinsicsPrior prior;
+  prior.nominal = {nominal.K(0, 0), nominal.K(1, 1), nominal.K(0, 2), nominal.K(1, 2),
+                   nominal.D[0],    nominal.D[1],    nominal.D[2],    nominal.D[3]};
+  prior.sigma = {0.05 * nominal.K(0, 0), 0.05 * nominal.K(1, 1), 40.0, 40.0, 0.2, 0.2, 0.05, 0.05};
+  problem->AddResidualBlock(new ceres::AutoDiffCostFunction<IntrinsicsPrior, kIntrinsics, kIntrinsics>(
+                                new IntrinsicsPrior(prior)),
+                            nullptr, p->intrinsics.data());
   if (!free_camera) {
     problem->SetParameterBlockConstant(p->intrinsics.data());
     problem->SetParameterBlockConstant(p->mount.data());
@@ -185,6 +182,51 @@ void RequireFrames(const Problem& p, const CalibrationOptions& o) {
 
 }  // namespace
 
+bool SolveFramePose(const CameraModel& camera, const CalibrationFrame& f, Eigen::Isometry3d* world_from_optical) {
+  if (f.corners.size() < 4) return false;
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  for (const auto& c : f.corners) {
+    object.emplace_back(c.world.x(), c.world.y(), c.world.z());
+    image.emplace_back(c.px.x(), c.px.y());
+  }
+  cv::Mat k, d(1, 5, CV_64F);
+  cv::eigen2cv(camera.K, k);
+  for (int i = 0; i < 5; ++i) d.at<double>(i) = camera.D[i];
+  cv::Mat rvec, tvec;
+  try {
+    if (!cv::solvePnP(object, image, k, d, rvec, tvec, false, cv::SOLVEPNP_IPPE)) return false;
+    cv::solvePnP(object, image, k, d, rvec, tvec, true, cv::SOLVEPNP_ITERATIVE);
+  } catch (const cv::Exception&) {
+    return false;
+  }
+  cv::Mat r;
+  cv::Rodrigues(rvec, r);
+  Eigen::Matrix3d optical_from_world;
+  Eigen::Vector3d t;
+  cv::cv2eigen(r, optical_from_world);
+  cv::cv2eigen(tvec, t);
+  Eigen::Isometry3d ow = Eigen::Isometry3d::Identity();
+  ow.linear() = optical_from_world;
+  ow.translation() = t;
+  *world_from_optical = ow.inverse();
+  return world_from_optical->matrix().allFinite();
+}
+
+double PnpPositionRms(const CameraModel& camera, const std::vector<CalibrationFrame>& frames,
+                      const std::vector<Eigen::Vector3d>& truth, int* used) {
+  double sum = 0.0;
+  int n = 0;
+  for (size_t i = 0; i < frames.size() && i < truth.size(); ++i) {
+    Eigen::Isometry3d wo;
+    if (!truth[i].allFinite() || !SolveFramePose(camera, frames[i], &wo)) continue;
+    sum += (wo.translation() - truth[i]).squaredNorm();
+    ++n;
+  }
+  if (used) *used = n;
+  return n ? std::sqrt(sum / n) : std::numeric_limits<double>::quiet_NaN();
+}
+
 Eigen::Matrix3d BodyRotation(double roll, double pitch, double yaw) {
   return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
@@ -197,6 +239,7 @@ Eigen::Vector3d BodyAngles(const Eigen::Matrix3d& r) {
 
 CalibrationResult Calibrate(const CameraModel& nominal, const CameraMount& nominal_mount,
                             const std::vector<CalibrationFrame>& frames, const CalibrationOptions& o) {
+  const CalibrationOptions& options = o;
   Problem p;
   CalibrationResult out;
   const bool priors = o.estimate_mount;
@@ -336,21 +379,10 @@ CalibrationResult Calibrate(const CameraModel& nominal, const CameraMount& nomin
     }
   }
   out.weak.push_back("mount yaw: not observable with every frame's yaw free; kept at its nominal value");
+  out.well_determined = true;
+  for (int i = 0; i < 4; ++i) out.well_determined = out.well_determined && out.parameters[i].sigma > 0.0 &&
+                                                    out.parameters[i].sigma <= options.max_sigma_px;
   return out;
-}
-
-std::string CameraInfoYaml(const CameraModel& c) {
-  std::ostringstream s;
-  s << std::setprecision(10);
-  s << "image_width: " << c.width << "\nimage_height: " << c.height << "\ncamera_name: " << c.name
-    << "\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [" << c.K(0, 0) << ", 0.0, " << c.K(0, 2) << ", 0.0, "
-    << c.K(1, 1) << ", " << c.K(1, 2) << ", 0.0, 0.0, 1.0]\ndistortion_model: plumb_bob\n"
-    << "distortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [" << c.D[0] << ", " << c.D[1] << ", " << c.D[2]
-    << ", " << c.D[3] << ", " << c.D[4] << "]\n"
-    << "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]\n"
-    << "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [" << c.K(0, 0) << ", 0.0, " << c.K(0, 2) << ", 0.0, 0.0, "
-    << c.K(1, 1) << ", " << c.K(1, 2) << ", 0.0, 0.0, 0.0, 1.0, 0.0]\n";
-  return s.str();
 }
 
 }  // namespace imav::calibrate

@@ -5,8 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core/eigen.hpp>
+#include <cstdio>
 #include <random>
 
 #include "imav_calibrate/bundle.h"
@@ -72,33 +71,14 @@ std::vector<CalibrationFrame> Frames(const std::vector<View>& views) {
   return f;
 }
 
-// Camera position RMS of OpenCV's PnP over the views, with the given lens assumed.
+// Camera position RMS of PnP over the views, with the given lens assumed.
 double PnpRms(const std::vector<View>& views, const CameraModel& assumed, const CameraMount& mount) {
-  double sum = 0.0;
-  int n = 0;
-  for (const auto& v : views) {
-    std::vector<cv::Point3d> obj;
-    std::vector<cv::Point2d> img;
-    for (const auto& c : v.frame.corners) {
-      obj.emplace_back(c.world.x(), c.world.y(), c.world.z());
-      img.emplace_back(c.px.x(), c.px.y());
-    }
-    cv::Mat k, d(1, 5, CV_64F), rvec, tvec, r;
-    cv::eigen2cv(assumed.K, k);
-    for (int i = 0; i < 5; ++i) d.at<double>(i) = assumed.D[i];
-    cv::solvePnP(obj, img, k, d, rvec, tvec, false, cv::SOLVEPNP_IPPE);
-    cv::solvePnP(obj, img, k, d, rvec, tvec, true, cv::SOLVEPNP_ITERATIVE);
-    cv::Rodrigues(rvec, r);
-    Eigen::Matrix3d ow;
-    Eigen::Vector3d t;
-    cv::cv2eigen(r, ow);
-    cv::cv2eigen(tvec, t);
-    const Eigen::Vector3d camera_in_world = -ow.transpose() * t;
-    const Eigen::Vector3d truth = (v.world_from_base * mount.BaseToOptical()).translation();
-    sum += (camera_in_world - truth).squaredNorm();
-    ++n;
-  }
-  return std::sqrt(sum / n);
+  std::vector<Eigen::Vector3d> truth;
+  for (const auto& v : views) truth.push_back((v.world_from_base * mount.BaseToOptical()).translation());
+  int used = 0;
+  const double rms = PnpPositionRms(assumed, Frames(views), truth, &used);
+  EXPECT_EQ(used, static_cast<int>(views.size()));
+  return rms;
 }
 
 struct Case {
@@ -142,6 +122,7 @@ TEST_P(Calibration, RecoversTheLensAndMountWithinTheirSigmas) {
   ASSERT_GT(views.size(), 100u);
   const CalibrationResult r = Calibrate(nominal_, nominal_mount_, Frames(views));
   EXPECT_EQ(r.frames_used, static_cast<int>(views.size()));
+  EXPECT_TRUE(r.well_determined);
   for (const auto& e : r.parameters)
     std::printf("%s %-16s nominal %10.4f estimate %10.4f sigma %8.4f\n", c.name, e.name.c_str(), e.nominal, e.value, e.sigma);
   std::printf("%s: rms %.3f -> %.3f px over %d frames; chi2/dof %.2f\n", c.name, r.rms_before_px, r.rms_after_px,
@@ -183,16 +164,6 @@ TEST(CalibrationInput, RefusesBadCornersAndTooFewFrames) {
   for (int i = 0; i < 6; ++i) f.corners.push_back({Eigen::Vector3d(10, i, 1), Eigen::Vector2d(100, 100), 0.0});
   EXPECT_THROW(Calibrate(nominal, mount, {f}), std::invalid_argument);
   EXPECT_THROW(Calibrate(nominal, mount, {}), std::invalid_argument);
-}
-
-TEST(CalibrationYaml, WritesWhatTheCameraParserReads) {
-  CameraModel c = LoadCameraInfoYaml(DefaultCameraInfoPath());
-  c.K(0, 2) = 331.25;
-  c.D[0] = -0.5266;
-  const CameraModel back = ParseCameraInfoYaml(CameraInfoYaml(c));
-  EXPECT_EQ(back.width, c.width);
-  EXPECT_TRUE(back.K.isApprox(c.K, 1e-12));
-  for (int i = 0; i < 5; ++i) EXPECT_DOUBLE_EQ(back.D[i], c.D[i]);
 }
 
 TEST(BodyAngles, InvertBodyRotation) {

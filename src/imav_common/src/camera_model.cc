@@ -186,4 +186,18 @@ CameraMount LoadCameraMount(const std::string& path) {
   }
 }
 
+std::string CameraInfoYaml(const CameraModel& c) {
+  std::ostringstream s;
+  s.precision(17);
+  const auto& k = c.K;
+  s << "image_width: " << c.width << "\nimage_height: " << c.height << "\ncamera_name: " << c.name
+    << "\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: [" << k(0, 0) << ", 0.0, " << k(0, 2) << ", 0.0, " << k(1, 1)
+    << ", " << k(1, 2) << ", 0.0, 0.0, 1.0]\ndistortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n"
+    << "  data: [" << c.D[0] << ", " << c.D[1] << ", " << c.D[2] << ", " << c.D[3] << ", " << c.D[4] << "]\n"
+    << "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]\n"
+    << "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [" << k(0, 0) << ", 0.0, " << k(0, 2) << ", 0.0, 0.0, "
+    << k(1, 1) << ", " << k(1, 2) << ", 0.0, 0.0, 0.0, 1.0, 0.0]\n";
+  return s.str();
+}
+
 }  // namespace imav

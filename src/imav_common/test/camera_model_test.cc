@@ -71,5 +71,17 @@ TEST(CameraMount, OpticalFrameLooksAlongTheBodyXAxis) {
   EXPECT_TRUE(base_to_optical.translation().isApprox(Eigen::Vector3d(0.21, 0.0, 0.0)));
 }
 
+TEST(CameraInfoYaml, WritesWhatTheParserReadsBackExactly) {
+  CameraModel c = LoadCameraInfoYaml(DefaultCameraInfoPath());
+  c.K(0, 2) = 331.25 + 1e-9;
+  c.D[0] = -0.5266;
+  const CameraModel back = ParseCameraInfoYaml(CameraInfoYaml(c));
+  EXPECT_EQ(back.width, c.width);
+  EXPECT_EQ(back.height, c.height);
+  EXPECT_EQ(back.name, c.name);
+  EXPECT_EQ(back.K, c.K);
+  EXPECT_EQ(back.D, c.D);
+}
+
 }  // namespace
 }  // namespace imav

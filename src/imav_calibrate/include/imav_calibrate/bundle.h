@@ -1,7 +1,7 @@
 // Calibration of the front camera from a flight: bundle adjustment (Ceres) over the detected outer
 // corners of the arena's frames, whose world positions the arena gives.
 //
-// Unknowns: the intrinsics fx, fy, cx, cy and plumb_bob k1, k2, p1, p2 (k3 stays at its nominal
+// Unknowns (with a weak prior around the nominal lens, bundle.cc): the intrinsics fx, fy, cx, cy and plumb_bob k1, k2, p1, p2 (k3 stays at its nominal
 // value), the camera mount's roll and pitch (a rotation of front_camera_link in base_link), and
 // every frame's body pose (position, roll, pitch, yaw), left free. Residuals: each corner's
 // reprojection error over its sigma (Huber beyond a few sigmas), and each frame's roll and pitch
@@ -16,6 +16,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,7 @@ struct CalibrationOptions {
   double max_initial_rms_px = 25.0;  // a frame whose pose alone leaves more (nominal lens) is dropped
   int min_corners = 5;               // per frame
   int max_iterations = 200;
+  double max_sigma_px = 2.0;         // fx, fy, cx and cy all this well known: the result is well determined
 };
 
 struct ParameterEstimate {
@@ -64,14 +66,21 @@ struct CalibrationResult {
   double variance_factor = 1.0;        // chi2 / degrees of freedom of the final fit
   int frames_used = 0, frames_dropped = 0, corners_used = 0;
   std::vector<std::string> weak;  // what stays weakly observable, in words
+  bool well_determined = false;   // fx, fy, cx, cy each known to max_sigma_px: else fly more varied views
 };
 
 // Throws std::invalid_argument naming what is wrong with the input (too few frames, bad sigmas).
 CalibrationResult Calibrate(const CameraModel& nominal, const CameraMount& nominal_mount,
                             const std::vector<CalibrationFrame>& frames, const CalibrationOptions& options = {});
 
-// The lens as a camera_info YAML (camera_calibration_parsers' layout, which ParseCameraInfoYaml reads).
-std::string CameraInfoYaml(const CameraModel& camera);
+// The camera's pose (world_from_optical) from one frame's corners alone, through `camera`: IPPE
+// (the corners are coplanar), refined by OpenCV's iterative PnP. False when it finds none.
+bool SolveFramePose(const CameraModel& camera, const CalibrationFrame& frame, Eigen::Isometry3d* world_from_optical);
+
+// Camera position RMS (m) of SolveFramePose through `camera` over the frames whose true camera
+// position is finite (truth[i] for frames[i]); `used` (optional) counts them.
+double PnpPositionRms(const CameraModel& camera, const std::vector<CalibrationFrame>& frames,
+                      const std::vector<Eigen::Vector3d>& truth, int* used = nullptr);
 
 // base_link in the world from ZYX Euler angles (roll about x, then pitch about y, then yaw about z).
 Eigen::Matrix3d BodyRotation(double roll, double pitch, double yaw);

@@ -57,6 +57,8 @@ inline double RollingShutterRowOffset(double v, int height, double readout) {
 // key and the problem.
 CameraModel ParseCameraInfoYaml(const std::string& yaml_text);
 CameraModel LoadCameraInfoYaml(const std::string& path);
+// The model as a camera_info YAML in that layout (what ParseCameraInfoYaml reads back exactly).
+std::string CameraInfoYaml(const CameraModel& camera);
 
 // The camera on the body: base_link -> front_camera_link -> front_camera_optical (names.h).
 struct CameraMount {
