@@ -165,7 +165,7 @@ void BuildHouse(Builder* b, bool paint_frames) {
   const auto ground_kind = static_cast<GroundTexture>(rng.I(0, static_cast<int>(GroundTexture::kCount) - 1));
   cond.ground_texture = Name(ground_kind);
   const auto ground_hsv = ground_kind == GroundTexture::kGrass ? Hsv(rng.U(70, 110), rng.U(0.3, 0.6), rng.U(0.25, 0.5))
-                                                               : Hsv(rng.U(0, 360), rng.U(0, 0.2), rng.U(0.25, 0.7));
+                                                               : Hsv(rng.U(0, 360), rng.U(0, 0.15), rng.U(0.25, 0.7));
   const Rgb ground = FromHsv(ground_hsv);
   Surface g;
   g.unbounded = true;
@@ -187,8 +187,8 @@ void ChooseLight(Builder* b) {
     L.sun = static_cast<float>(cond.sun) * Rgb(1.0f, 0.97f, 0.9f);
     const double el = rng.U(15, 70) * kDeg, az = rng.U(0, 360) * kDeg;
     L.towards_sun = Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-    const auto sky_h = Hsv(rng.U(195, 225), rng.U(0.0, 0.25), rng.U(0.8, 1.0));
-    const auto sky_z = Hsv(rng.U(200, 225), rng.U(0.1, 0.3), rng.U(0.6, 0.9));
+    const auto sky_h = Hsv(rng.U(195, 225), rng.U(0.0, 0.2), rng.U(0.8, 1.0));
+    const auto sky_z = Hsv(rng.U(200, 225), rng.U(0.1, 0.25), rng.U(0.6, 0.9));
     const float sky_scale = static_cast<float>((cond.ambient + cond.sun) * rng.U(0.8, 1.5));
     b->scene.background.horizon = sky_scale * FromHsv(sky_h);
     b->scene.background.zenith = sky_scale * FromHsv(sky_z);
@@ -560,34 +560,44 @@ GeneratedImage Generator::Generate(ViewKind kind, uint64_t seed, const Overrides
     const double pick = rng.U(0, 1);
     Eigen::Vector3d target;
     if (pick < 0.45) target = FrameCentre(door), cond.target = "door";
-    else if (pick < 0.9) target = FrameCentre(window), cond.target = "window";
+    else if (pick < 0.9 || kind == ViewKind::kPartial) target = FrameCentre(window), cond.target = "window";
     else target = 0.5 * (FrameCentre(door) + FrameCentre(window)), cond.target = "both";
     if (kind == ViewKind::kNegative) {
       target = Eigen::Vector3d(arena_.facade_x, rng.U(arena_.house_y0, arena_.house_y1), rng.U(0.3, 2.5));
       cond.target = "façade";
     }
     const bool border = kind == ViewKind::kPartial && !partial_by_occluder;
-    const double d = border ? rng.U(dmin, std::min(dmax, 8.0)) : rng.U(dmin, dmax);
-    const double az = rng.U(-ranges_.azimuth_max_deg, ranges_.azimuth_max_deg);
-    double el = rng.U(-ranges_.elevation_max_deg, ranges_.elevation_max_deg);
-    double z = std::clamp(target.z() + d * std::tan(el * kDeg), 0.3, 3.5);
-    el = std::atan2(z - target.z(), d) / kDeg;
-    const Eigen::Vector3d position(arena_.facade_x - d, target.y() + d * std::tan(az * kDeg), z);
+    // Distance from the target along the line of sight, its azimuth and elevation from the
+    // façade's normal (the camera's height kept within 0.3-3.5 m).
+    const double r = border ? rng.U(dmin, std::min(dmax, 8.0)) : rng.U(dmin, dmax);
+    const double az = rng.U(-ranges_.azimuth_max_deg, ranges_.azimuth_max_deg) * kDeg;
+    double el = rng.U(-ranges_.elevation_max_deg, ranges_.elevation_max_deg) * kDeg;
+    const double z = std::clamp(target.z() + r * std::sin(el), 0.3, 3.5);
+    el = std::asin(std::clamp((z - target.z()) / r, -1.0, 1.0));
+    const double d = r * std::cos(el) * std::cos(az);
+    const Eigen::Vector3d position(arena_.facade_x - d, target.y() + r * std::cos(el) * std::sin(az), z);
     const double roll = rng.U(-ranges_.roll_max_deg, ranges_.roll_max_deg);
     Eigen::Vector2d at;
     if (border) {
-      // Near a border: within 30 % of the image's size either side of it.
-      const int side = rng.I(0, 3);
-      const double along = rng.U(0.1, 0.9), across = rng.U(-0.3, 0.3);
-      at = side == 0 ? Eigen::Vector2d(across * W, along * H)
-           : side == 1 ? Eigen::Vector2d((1 - across) * W, along * H)
-           : side == 2 ? Eigen::Vector2d(along * W, across * H)
-                       : Eigen::Vector2d(along * W, (1 - across) * H);
+      // The target's centre within 70 % of its half size either side of a border (or of two).
+      const FrameSpec& f = cond.target == "door" ? door : window;
+      const double hw = lens.spec().fx * 0.5 * (f.outer[0] - f.outer[1]).norm() / r;
+      const double hh = lens.spec().fy * 0.5 * (f.outer[0] - f.outer[3]).norm() / r;
+      const int side = rng.I(0, 5);
+      const double du = rng.U(-0.7, 0.7) * hw, dv = rng.U(-0.7, 0.7) * hh;
+      const double su = rng.U(0.15, 0.85) * W, sv = rng.U(0.15, 0.85) * H;
+      const double left = du, right = W - 1 - du, top = dv, bottom = H - 1 - dv;
+      at = side == 0 ? Eigen::Vector2d(left, sv)
+           : side == 1 ? Eigen::Vector2d(right, sv)
+           : side == 2 ? Eigen::Vector2d(su, top)
+           : side == 3 ? Eigen::Vector2d(su, bottom)
+           : side == 4 ? Eigen::Vector2d(rng.B(0.5) ? left : right, top)
+                       : Eigen::Vector2d(rng.B(0.5) ? left : right, bottom);
     } else {
       at = Eigen::Vector2d(rng.U(0.2, 0.8) * W, rng.U(0.2, 0.8) * H);
     }
     pose = AimAt(lens, position, target, at, roll);
-    cond.facade_distance_m = d, cond.azimuth_deg = az, cond.elevation_deg = el, cond.roll_deg = roll;
+    cond.facade_distance_m = d, cond.azimuth_deg = az / kDeg, cond.elevation_deg = el / kDeg, cond.roll_deg = roll;
     truth = ComputeTruth(arena_, b.scene, b.facade, lens, pose);
     if (kind == ViewKind::kNegative) break;
     const FrameTruth& td = truth[0];

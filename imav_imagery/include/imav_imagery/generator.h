@@ -26,13 +26,13 @@ bool ParseViewKind(const std::string& name, ViewKind* kind);
 
 // The ranges conditions are drawn from (uniformly unless said otherwise).
 struct ConditionRanges {
-  double distance_min_m = 1.5, distance_max_m = 16.0;  // camera to façade, along its normal
+  double distance_min_m = 1.5, distance_max_m = 16.0;  // camera to the aimed-at frame's centre
   double azimuth_max_deg = 30.0;    // line of sight to the frame vs the façade's normal, horizontally
   double elevation_max_deg = 20.0;  // ... and vertically (camera height kept within 0.3-3.5 m)
   double roll_max_deg = 30.0;
   // Paint (sRGB-like HSV of the reflectance): red hue -10..12 deg, blue 200..235 deg.
   double red_hue_min = -10, red_hue_max = 12, red_sat_min = 0.6, red_val_min = 0.35, red_val_max = 0.95;
-  double blue_hue_min = 200, blue_hue_max = 235, blue_sat_min = 0.5, blue_val_min = 0.30, blue_val_max = 0.95;
+  double blue_hue_min = 200, blue_hue_max = 235, blue_sat_min = 0.55, blue_val_min = 0.30, blue_val_max = 0.95;
   double wall_sat_max = 0.15, wall_val_min = 0.45, wall_val_max = 0.95;
   double brightness_min = 0.5, brightness_max = 1.4;  // auto-exposure error
   double wb_min = 0.85, wb_max = 1.18;                // red and blue white-balance gains
