@@ -18,9 +18,9 @@ catkin_package(
   DEPENDS OpenCV
 )
 
-# The ROS-free core: colour and shape filters, subpixel corners, input conversion, JSON.
+# The ROS-free core: colour filter, frame structure, subpixel corners, input conversion, JSON.
 add_library(imav_detector
-  src/detector_options.cc src/opponent_colour.cc src/quad.cc src/colour_filter.cc src/shape_filter.cc
+  src/detector_options.cc src/opponent_colour.cc src/quad.cc src/colour_filter.cc
   src/edge_refiner.cc src/landmark_detector.cc src/image_conversion.cc src/detection_json.cc
   src/debug_drawing.cc)
 target_include_directories(imav_detector PUBLIC include ${EIGEN3_INCLUDE_DIR} ${OpenCV_INCLUDE_DIRS})
@@ -44,6 +44,7 @@ install(TARGETS imav_detector imav_detector_nodelets
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS detect_landmarks RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # Speed: one core, rendered 640x360 frames (the renderer is imav_sim's).
 if(TARGET imav_sim_render)
@@ -64,6 +65,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(imav_detector_test test/options_and_quad_test.cc test/image_conversion_test.cc
     test/detector_input_test.cc)
   target_link_libraries(imav_detector_test imav_detector nlohmann_json::nlohmann_json gtest_main)
+  target_compile_definitions(imav_detector_test PRIVATE IMAV_DETECTOR_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   imav_strict(imav_detector_test)
 
   catkin_add_gtest(imav_detector_render_test test/rendered_detection_test.cc test/rendered_scenes.cc)

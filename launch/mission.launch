@@ -74,6 +74,11 @@
     <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
   </group>
 
+  <!-- imav_sim's pixels are 255 x linear radiance: no tone curve to undo (config/detector.yaml). -->
+  <group ns="detector">
+    <param name="gamma" value="1.0"/>
+  </group>
+
   <group ns="pnp">
     <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
     <rosparam param="methods" subst_value="true">$(arg pnp_methods)</rosparam>

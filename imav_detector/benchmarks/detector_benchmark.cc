@@ -34,7 +34,7 @@ Frames& RenderedFrames() {
 
 void BM_DetectFrame(benchmark::State& state) {
   Frames& frames = RenderedFrames();
-  imav::detector::LandmarkDetector detector(imav::detector::DetectorOptions(), frames.scenes->camera());
+  imav::detector::LandmarkDetector detector(imav::detector::test::SimulatorOptions(), frames.scenes->camera());
   const int w = frames.scenes->camera().width, h = frames.scenes->camera().height;
   std::vector<cv::Mat> images;
   for (auto& p : frames.pixels) images.emplace_back(h, w, CV_8UC3, p.data());

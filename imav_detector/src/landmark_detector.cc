@@ -7,18 +7,20 @@
 namespace imav::detector {
 namespace {
 
-constexpr size_t kMaxCandidates = 4;  // per colour: the arena has one frame of each
+constexpr size_t kMaxCandidates = 6;  // per colour
 
 }  // namespace
 
 LandmarkDetector::LandmarkDetector(const DetectorOptions& options, const CameraModel& camera)
-    : options_(options), camera_(camera) {
+    : options_(options), camera_(camera), lut_(options.gamma) {
   const std::string bad = options.Validate();
   if (!bad.empty()) throw std::invalid_argument("detector options: " + bad);
   if (camera.width < 16 || camera.height < 16) {
     throw std::invalid_argument("camera: image size " + std::to_string(camera.width) + "x" +
                                 std::to_string(camera.height) + " is too small to detect frames in");
   }
+  scale_ = options.CoarseScaleFor(camera.width);
+  px_scale_ = camera.width / 640.0;
   candidates_.reserve(kMaxCandidates);
 }
 
@@ -37,7 +39,7 @@ bool LandmarkDetector::Detect(const cv::Mat& rgb, std::vector<FrameDetection>* o
              std::to_string(camera_.width) + "x" + std::to_string(camera_.height);
     return false;
   }
-  ComputeCoarseMaps(rgb, options_, &maps_);
+  ComputeCoarseMaps(rgb, options_, scale_, &maps_);
   for (const Colour colour : {kRed, kBlue}) {
     FrameDetection d;
     if (DetectColour(rgb, colour, &d)) out->push_back(d);
@@ -45,40 +47,47 @@ bool LandmarkDetector::Detect(const cv::Mat& rgb, std::vector<FrameDetection>* o
   return true;
 }
 
+bool LandmarkDetector::WholeFrame(const cv::Mat& rgb, const ColourCandidate& c, FrameDetection* d) {
+  Quad coarse_ideal;
+  if (!UndistortedQuad(c.outline, scale_, camera_, options_.poly_epsilon_ratio, &refine_ws_, &coarse_ideal)) return false;
+  const int seed = static_cast<int>(std::ceil(options_.min_chroma_seed * 255.0));
+  const FrameColours colours = EstimateColours(maps_.binned, colour_ws_.blobs, c.label, c.quad, lut_,
+                                               maps_.chroma[c.colour], seed);
+  const BlobRef blob{&colour_ws_.blobs, c.label, scale_};
+  RefinedCorners r;
+  // Refined corners may move from the coarse ones by the coarse grid's reach (a bin and a half, in
+  // undistorted pixels, more where the lens stretches the image's rim), no farther.
+  if (!RefineCorners(rgb, lut_, colours, blob, camera_, coarse_ideal, 3.0 * scale_ + 4.0 * px_scale_, px_scale_, options_,
+                     &refine_ws_, &r)) {
+    return false;
+  }
+  int valid = 0;
+  for (int k = 0; k < 4; ++k) valid += r.valid[k];
+  if (valid == 0) return false;
+  d->id = c.colour == kRed ? kDoorId : kWindowId;
+  d->colour = c.colour == kRed ? kRedName : kBlueName;
+  d->score = r.support / (1.0 + r.residual_px);
+  d->partial = valid < 4;
+  d->corners_raw = r.raw;
+  d->corners_undistorted = r.undistorted;
+  d->sigma_px = r.sigma_px;
+  d->corner_valid = r.valid;
+  return true;
+}
+
 bool LandmarkDetector::DetectColour(const cv::Mat& rgb, Colour colour, FrameDetection* best) {
-  const int s = options_.coarse_scale;
-  FindColourCandidates(maps_.mask[colour], maps_.opponent[colour], options_, kMaxCandidates, &colour_ws_, &candidates_);
+  const int margin = std::max(1, static_cast<int>(std::ceil(options_.border_margin_px * px_scale_ / scale_)));
+  const double min_area = options_.min_blob_area_px * px_scale_ * px_scale_ / (scale_ * scale_);
+  FindColourCandidates(maps_, colour, options_, margin, min_area, kMaxCandidates, &colour_ws_, &candidates_);
   bool found = false;
   for (const ColourCandidate& c : candidates_) {
-    // Shape filter on the candidate's neighbourhood: both filters must agree on the outline.
-    const int pad = 3 + options_.dilate_px;
-    const cv::Rect roi(c.box.x - pad, c.box.y - pad, c.box.width + 2 * pad, c.box.height + 2 * pad);
-    const double iou = ShapeAgreement(maps_.opponent[colour], roi, c.quad, options_, &shape_ws_);
-    if (iou < options_.min_shape_iou) continue;
-    Quad coarse_ideal;
-    if (!UndistortedQuad(colour_ws_.contours[c.contour], s, camera_, options_.poly_epsilon_ratio, &refine_ws_,
-                         &coarse_ideal)) {
-      continue;
-    }
-    RefinedCorners r;
-    // Refined corners may move from the coarse ones by the coarse grid's reach (about a bin and a
-    // half, in undistorted pixels, where the lens stretches the image's rim), no farther.
-    // An edge must step by a good part of the band's own level: sensor noise on the floor and in
-    // the opening (beside the door's narrow bar ends) must not pass for one.
-    const double contrast = std::max(options_.min_edge_contrast, options_.edge_contrast_ratio * c.band_level);
-    if (!RefineCorners(rgb, colour, camera_, coarse_ideal, 3.0 * s + 4.0, contrast, options_, &refine_ws_, &r)) {
-      continue;
-    }
-    // Score: outline agreement, edge support and line fit, each in [0, 1].
-    const double score = iou * r.support / (1.0 + r.residual_px);
-    if (found && score <= best->score) continue;
+    if (!c.frame_like) continue;
+    FrameDetection d;
+    if (!WholeFrame(rgb, c, &d)) continue;
+    // A whole frame beats a partial one; then the better score.
+    if (found && (d.partial > best->partial || (d.partial == best->partial && d.score <= best->score))) continue;
+    *best = d;
     found = true;
-    best->id = colour == kRed ? kDoorId : kWindowId;
-    best->score = score;
-    best->corners_raw = r.raw;
-    best->corners_undistorted = r.undistorted;
-    best->sigma_px = r.sigma_px;
-    best->corner_valid = {true, true, true, true};
   }
   return found;
 }

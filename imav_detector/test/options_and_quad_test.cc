@@ -1,5 +1,10 @@
-// The options' validation and the quadrilateral geometry of the shape filter.
+// The options (validation, the config file) and the quadrilateral geometry.
 #include <gtest/gtest.h>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <type_traits>
 
 #include "imav_detector/detector_options.h"
 #include "imav_detector/quad.h"
@@ -9,15 +14,54 @@ namespace {
 
 TEST(DetectorOptions, DefaultsAreValid) { EXPECT_EQ(DetectorOptions().Validate(), ""); }
 
+// config/detector.yaml (flat "key: value  # comment" lines) names every option once, with its default.
+TEST(DetectorOptions, TheConfigFileListsEveryOptionWithItsDefault) {
+  std::ifstream in(std::string(IMAV_DETECTOR_CONFIG_DIR) + "/detector.yaml");
+  ASSERT_TRUE(in.good());
+  std::map<std::string, std::string> file;
+  for (std::string line; std::getline(in, line);) {
+    line = line.substr(0, line.find('#'));
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    std::istringstream value(line.substr(colon + 1));
+    std::string v;
+    value >> v;
+    EXPECT_TRUE(file.emplace(line.substr(0, colon), v).second) << "twice: " << line;
+  }
+  DetectorOptions defaults;
+  size_t count = 0;
+  VisitOptions(&defaults, [&](const char* name, auto* field) {
+    ++count;
+    const auto it = file.find(name);
+    ASSERT_NE(it, file.end()) << name << " is missing from detector.yaml";
+    using T = std::remove_pointer_t<decltype(field)>;
+    if constexpr (std::is_same_v<T, bool>) {
+      EXPECT_EQ(it->second, *field ? "true" : "false") << name;
+    } else {
+      EXPECT_DOUBLE_EQ(std::stod(it->second), static_cast<double>(*field)) << name;
+    }
+  });
+  EXPECT_EQ(file.size(), count) << "detector.yaml has keys no option reads";
+}
+
+TEST(DetectorOptions, TheCoarseScaleFollowsTheImageWidth) {
+  const DetectorOptions automatic;
+  EXPECT_EQ(automatic.CoarseScaleFor(640), 2);
+  EXPECT_EQ(automatic.CoarseScaleFor(1280), 4);
+  DetectorOptions fixed;
+  fixed.coarse_scale = 3;
+  EXPECT_EQ(fixed.CoarseScaleFor(1280), 3);
+}
+
 TEST(DetectorOptions, BadValuesAreNamed) {
   DetectorOptions o;
-  o.coarse_scale = 0;
-  o.min_opponent_ratio = 1.5;
-  o.canny_high = 1.0;
+  o.coarse_scale = -1;
+  o.min_chroma_seed = 1.5;
+  o.blue_max_hue_deg = 200.0;
   const std::string bad = o.Validate();
   EXPECT_NE(bad.find("coarse_scale"), std::string::npos) << bad;
-  EXPECT_NE(bad.find("min_opponent_ratio"), std::string::npos) << bad;
-  EXPECT_NE(bad.find("canny_high"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("min_chroma_seed"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("blue_max_hue_deg"), std::string::npos) << bad;
   DetectorOptions n;
   n.max_line_residual_px = std::nan("");
   EXPECT_NE(n.Validate().find("max_line_residual_px"), std::string::npos);

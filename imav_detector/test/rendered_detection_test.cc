@@ -53,7 +53,7 @@ class RenderedDetection : public ::testing::Test {
 
   std::vector<FrameDetection> Detect(SceneRenderer* scenes, const ViewPose& pose, const sim::RenderSettings& s,
                                      uint64_t seed) {
-    if (!detector_) detector_ = std::make_unique<LandmarkDetector>(DetectorOptions(), scenes->camera());
+    if (!detector_) detector_ = std::make_unique<LandmarkDetector>(test::SimulatorOptions(), scenes->camera());
     std::vector<uint8_t> pixels = scenes->Render(pose, s, seed);
     const cv::Mat rgb(scenes->camera().height, scenes->camera().width, CV_8UC3, pixels.data());
     std::vector<FrameDetection> out;
@@ -68,9 +68,23 @@ class RenderedDetection : public ::testing::Test {
 
 std::unique_ptr<SceneRenderer> RenderedDetection::scenes_;
 
+// The largest error of the detection's valid corners (partial frames report only those).
 double MaxCornerError(const FrameDetection& d, const TruthFrame& t) {
   double e = 0.0;
-  for (int k = 0; k < 4; ++k) e = std::max(e, (d.corners_raw[k] - t.corners[k]).norm());
+  for (int k = 0; k < 4; ++k) {
+    if (d.corner_valid[k]) e = std::max(e, (d.corners_raw[k] - t.corners[k]).norm());
+  }
+  return e;
+}
+
+// The smallest distance of a valid corner to any corner of `t`.
+double MinCornerDistance(const FrameDetection& d, const TruthFrame& t) {
+  double e = 1e300;
+  for (int k = 0; k < 4; ++k) {
+    for (int j = 0; j < 4; ++j) {
+      if (d.corner_valid[k]) e = std::min(e, (d.corners_raw[k] - t.corners[j]).norm());
+    }
+  }
   return e;
 }
 
@@ -89,11 +103,14 @@ TEST_F(RenderedDetection, FindsFramesInViewWithSubpixelCornersAndRightIds) {
       ASSERT_TRUE(d.id == kDoorId || d.id == kWindowId) << d.id;
       // Never swapped, never somewhere else: the corners are the frame's own.
       EXPECT_LT(MaxCornerError(d, own), 2.0) << "frame " << i << " " << d.id;
-      EXPECT_GT(MaxCornerError(d, other), 10.0) << "frame " << i << " " << d.id;
+      EXPECT_GT(MinCornerDistance(d, other), 10.0) << "frame " << i << " " << d.id;
       EXPECT_GT(d.score, 0.0);
       EXPECT_LE(d.score, 1.0);
       for (int k = 0; k < 4; ++k) {
-        EXPECT_TRUE(d.corner_valid[k]);
+        // A frame wholly in view has every corner measured; one cut by the border only those in view.
+        if (own.fully_in_view) {
+          EXPECT_TRUE(d.corner_valid[k]) << "frame " << i << " " << d.id << " corner " << k;
+        }
         EXPECT_TRUE(std::isfinite(d.sigma_px[k]) && d.sigma_px[k] > 0.0);
         Eigen::Vector2d ideal;
         ASSERT_TRUE(scenes_->camera().UndistortPixel(d.corners_raw[k], &ideal));
@@ -135,7 +152,7 @@ TEST_F(RenderedDetection, MotionBlurredFramesGiveMidExposureCorners) {
                        mid.pitch_deg + half.pitch_deg};
     sim::RenderSettings s = RandomLighting(&rng);
     s.motion_blur_samples = 8;
-    if (!detector_) detector_ = std::make_unique<LandmarkDetector>(DetectorOptions(), scenes_->camera());
+    if (!detector_) detector_ = std::make_unique<LandmarkDetector>(test::SimulatorOptions(), scenes_->camera());
     std::vector<uint8_t> pixels = scenes_->RenderMoving(start, end, s, 3000 + i);
     const cv::Mat rgb(scenes_->camera().height, scenes_->camera().width, CV_8UC3, pixels.data());
     std::vector<FrameDetection> out;
@@ -163,7 +180,7 @@ TEST_F(RenderedDetection, EveryCoarseScaleFindsTheSameCorners) {
   std::vector<uint8_t> pixels = scenes_->Render(pose, sim::RenderSettings(), 11);
   const cv::Mat rgb(scenes_->camera().height, scenes_->camera().width, CV_8UC3, pixels.data());
   for (int scale = 1; scale <= 4; ++scale) {
-    DetectorOptions options;
+    DetectorOptions options = test::SimulatorOptions();
     options.coarse_scale = scale;
     LandmarkDetector detector(options, scenes_->camera());
     std::vector<FrameDetection> out;
@@ -176,8 +193,9 @@ TEST_F(RenderedDetection, EveryCoarseScaleFindsTheSameCorners) {
   }
 }
 
-// Close to the façade and turned, the frames are cut by the image border: they are not reported.
-TEST_F(RenderedDetection, PartialFramesAreNotReported) {
+// Close to the façade and turned, the frames are cut by the image border: only the corners in
+// view may be reported, each where it is (within 2 px, as for whole frames) and of the right identity.
+TEST_F(RenderedDetection, PartialFramesReportOnlyCornersInViewWhereTheyAre) {
   std::mt19937 rng(7);
   int partial = 0;
   for (int i = 0; i < 60; ++i) {
@@ -187,7 +205,14 @@ TEST_F(RenderedDetection, PartialFramesAreNotReported) {
     for (const TruthFrame& t : truth) {
       if (!t.partly_in_view) continue;
       ++partial;
-      for (const FrameDetection& d : detections) EXPECT_NE(d.id, t.id) << "frame " << i << ": partial " << t.id;
+      for (const FrameDetection& d : detections) {
+        if (d.id != t.id) continue;
+        for (int k = 0; k < 4; ++k) {
+          if (!d.corner_valid[k]) continue;
+          EXPECT_TRUE(scenes_->camera().InImage(t.corners[k])) << "frame " << i << " " << t.id << " corner " << k;
+          EXPECT_LT((d.corners_raw[k] - t.corners[k]).norm(), 2.0) << "frame " << i << " " << t.id << " corner " << k;
+        }
+      }
     }
   }
   EXPECT_GT(partial, 30);

@@ -12,7 +12,16 @@
 #include "imav_common/camera_model.h"
 #include "imav_sim/renderer.h"
 
+#include "imav_detector/detector_options.h"
+
 namespace imav::detector::test {
+
+// The detector's options for imav_sim's pictures: its pixels are 255 x linear radiance, no tone curve.
+inline DetectorOptions SimulatorOptions() {
+  DetectorOptions o;
+  o.gamma = 1.0;
+  return o;
+}
 
 // The drone in front of the façade: `distance` metres from it (along -x), `lateral` along y,
 // camera body at `height`; yaw and pitch of the body in degrees (REP-103: positive pitch = nose down).

@@ -1,6 +1,9 @@
-// The paper's colour space (eq. 1-2): O1 = (R - G)/sqrt(2) enhances red, O2 = (B - G)/sqrt(2) blue.
+// The colour filter's maps (the paper's opponent colours, eq. 1-2: red against green, blue against
+// green, here normalised by the pixel's brightest channel and limited to a hue window), on the image
+// binned by the coarse scale, and the linear intensity the refinement measures edges on.
 #pragma once
 
+#include <array>
 #include <opencv2/core.hpp>
 
 #include "imav_detector/detector_options.h"
@@ -9,20 +12,22 @@ namespace imav::detector {
 
 enum Colour { kRed = 0, kBlue = 1 };
 
-// The coarse search's images, binned by DetectorOptions::coarse_scale: the opponent channel of
-// each colour (saturated to 0-255, negatives to 0) and its thresholded mask (255 = the colour).
 // Allocated once per image size and reused.
 struct CoarseMaps {
-  cv::Mat binned;       // CV_8UC3, the image binned (unused at coarse_scale 1)
-  cv::Mat opponent[2];  // CV_8UC1
-  cv::Mat mask[2];      // CV_8UC1
+  int scale = 1;
+  cv::Mat binned;      // CV_8UC3, the image binned
+  cv::Mat chroma[2];   // CV_8UC1: 255 (max - min) / max for pixels of the colour's hue, else 0
+  cv::Mat small[2], background[2];  // CV_8UC1: the chroma binned by 4 more, and its local mean
+  cv::Mat grow[2];     // CV_8UC1: the pixels a blob may grow into
 };
 
-// One pass over an rgb8 image (CV_8UC3): bins, converts and thresholds (options' colour filter).
-void ComputeCoarseMaps(const cv::Mat& rgb, const DetectorOptions& options, CoarseMaps* maps);
+// One pass over an rgb8 image (CV_8UC3): bins, classifies and thresholds.
+void ComputeCoarseMaps(const cv::Mat& rgb, const DetectorOptions& options, int scale, CoarseMaps* maps);
 
-// The signed opponent value of `colour` at a full-resolution pixel position (bilinear; positions
-// outside the image are clamped to its border).
-double OpponentAt(const cv::Mat& rgb, Colour colour, double u, double v);
+// 8-bit value to linear intensity: (v / 255)^gamma.
+struct LinearLut {
+  std::array<float, 256> v{};
+  explicit LinearLut(double gamma = 2.2);
+};
 
 }  // namespace imav::detector
