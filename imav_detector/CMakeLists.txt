@@ -54,6 +54,18 @@ if(TARGET imav_sim_render)
   imav_strict(imav_detector_benchmark)
 endif()
 
+# The detector on imav_imagery's independent pictures: the grading shared by the CI test and the
+# report tool (per-condition tables, docs/results/detector_imagery.md).
+if(TARGET imav_imagery)
+  add_library(imav_detector_imagery_eval STATIC test/imagery_eval.cc test/imagery_sets.cc)
+  target_include_directories(imav_detector_imagery_eval PUBLIC test)
+  target_link_libraries(imav_detector_imagery_eval PUBLIC imav_detector imav_imagery)
+  imav_strict(imav_detector_imagery_eval)
+  add_executable(imav_detector_imagery_report test/imagery_report_main.cc)
+  target_link_libraries(imav_detector_imagery_report imav_detector_imagery_eval)
+  imav_strict(imav_detector_imagery_report)
+endif()
+
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # imav_sim's OSMesa renderer draws the test scenes (test_depend only).

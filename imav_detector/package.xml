@@ -19,6 +19,7 @@
   <build_depend>libbenchmark-dev</build_depend>
   <test_depend>rostest</test_depend>
   <test_depend>imav_sim</test_depend>
+  <test_depend>imav_imagery</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelets.xml"/>
   </export>
