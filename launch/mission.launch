@@ -16,6 +16,8 @@
   <arg name="result" default="" doc="where the mission writes its result JSON; empty: nowhere"/>
   <arg name="mission_file" default="$(find imav_mission)/config/mission.yaml"/>
   <arg name="exit_when_done" default="true" doc="the mission shuts the launch down when it ends (rostests set false)"/>
+  <!-- The sensors -->
+  <arg name="sensor_profile" default="ideal" doc="ideal (every stream at the instant it describes, at once) or ardrone2 (the real drone through its driver: late, stamped on arrival); the EKF loads the matching interface file, imav_ekf/config/PROFILE.yaml"/>
   <!-- Estimation -->
   <arg name="pnp_methods" default="[iterative, epnp, rpnp, refined]" doc="the PnP methods run side by side on every frame (a YAML list)"/>
   <arg name="pnp_method" default="refined" doc="the PnP method whose pose the EKF fuses (one of pnp_methods)"/>
@@ -25,6 +27,8 @@
   <arg name="exposure" default="1.0" doc="gain on the final image"/>
   <arg name="image_noise" default="2.0" doc="camera sensor noise, grey levels (one sigma)"/>
   <arg name="camera_cut_time" default="-1" doc="sim seconds after which the camera stream stops; negative: never"/>
+  <arg name="faults" default="" doc="simulator faults: a name from imav_sim/config/faults (camera_freeze_2s, ...) or a YAML file's path; empty: none"/>
+  <arg name="sim_params" default="{}" doc="further simulator parameters as a YAML dict, given last, e.g. &quot;{frame_drop_rate: 0.1}&quot;"/>
   <!-- Time -->
   <arg name="lockstep" default="true" doc="true: the simulator waits for the mission's ack every frame (deterministic); false: free running, and the mission steps on a timer of its own (as on a real drone)"/>
   <arg name="real_time_factor" default="1.0" doc="free running only: 1 = real time, 0 = as fast as possible"/>
@@ -85,6 +89,7 @@
   </group>
 
   <group ns="ekf">
+    <rosparam file="$(find imav_ekf)/config/$(arg sensor_profile).yaml"/>
     <param name="pnp_method" value="$(arg pnp_method)"/>
   </group>
 
@@ -109,6 +114,7 @@
     <param name="arena_file" value="$(find imav_common)/config/arena.yaml"/>
     <param name="camera_info_file" value="$(find imav_common)/config/ardrone_front.yaml"/>
     <param name="camera_mount_file" value="$(find imav_common)/config/front_camera_mount.yaml"/>
+    <param name="sensor_profile" value="$(arg sensor_profile)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="start_x" value="$(arg start_x)"/>
     <param name="start_y" value="$(arg start_y)"/>
@@ -123,6 +129,10 @@
     <param name="command_latency_frames" value="$(arg command_latency_frames)"/>
     <!-- The mission, and the recorder when there is one. -->
     <param name="tick_subscribers" value="$(eval 2 if arg('record') else 1)"/>
+    <!-- Faults and single effects, after the profile's parameters so that they win. -->
+    <rosparam if="$(eval arg('faults') != '')" command="load"
+              file="$(eval arg('faults') if arg('faults').endswith('.yaml') else find('imav_sim') + '/config/faults/' + arg('faults') + '.yaml')"/>
+    <rosparam subst_value="true">$(arg sim_params)</rosparam>
   </group>
 
   <!-- rosbag record subscribes to topics given by name at once, before the sim clock runs (given

@@ -84,7 +84,7 @@ Simulator::Simulator(const Arena& arena, const CameraModel& camera, const Camera
       firmware_(config.firmware, config.airframe, physics_.Inertia()),
       estimator_(config.navdata, config.seed),
       imu_(config.imu, config.seed),
-      sonar_(config.sonar, config.seed),
+      sonar_(config.sonar, config.seed, arena.solids),
       navdata_(config.navdata, config.seed),
       imu_schedule_(config.imu.rate, config.physics_rate),
       sonar_schedule_(config.sonar.rate, config.physics_rate),
@@ -119,14 +119,41 @@ RequestResult Simulator::Reset() {
   return r;
 }
 
+RequestResult Simulator::Apply(const FirmwareRequest& r) {
+  switch (r.kind) {
+    case FirmwareRequest::Kind::kCommand:
+      SetCommand(r.command);
+      return {true, ""};
+    case FirmwareRequest::Kind::kTakeoff: return Takeoff();
+    case FirmwareRequest::Kind::kLand: return Land();
+    case FirmwareRequest::Kind::kReset: return Reset();
+  }
+  return {false, "unknown request"};
+}
+
+std::optional<RequestResult> Simulator::Submit(const FirmwareRequest& request) {
+  if (config_.command_latency <= 0.0) return Apply(request);
+  const int64_t due = step_ + std::max<int64_t>(1, std::lround(config_.command_latency / dt_));
+  requests_.emplace_back(due, request);
+  return std::nullopt;
+}
+
 void Simulator::Step(PeriodOutput* out) {
+  while (!requests_.empty() && requests_.front().first <= step_) {
+    const FirmwareRequest r = requests_.front().second;
+    requests_.pop_front();
+    const RequestResult res = Apply(r);
+    if (r.kind != FirmwareRequest::Kind::kCommand && !res.message.empty()) {
+      out->notices.push_back((res.accepted ? "" : "refused: ") + res.message);
+    }
+  }
   const BodyState before = physics_.State();
   const FlightState state_before = firmware_.State();
   const Wrench w = firmware_.Control(before, estimator_.VelocityBody(before), dt_);
   begun_.clear();
   physics_.Step(w.thrust, w.torque_body, &begun_);
   ++step_;
-  estimator_.Advance(dt_);
+  estimator_.Advance(dt_, physics_.State().position.z());
   HandleContacts(begun_, state_before, out);
   const BodyState after = physics_.State();
   firmware_.AfterStep(after, physics_.TouchingGround());
@@ -171,7 +198,8 @@ void Simulator::SampleSensors(PeriodOutput* out) {
   const BodyState s = physics_.State();
   if (imu_schedule_.Due(step_)) {
     const Eigen::Vector3d accel = (s.velocity - velocity_at_last_imu_) / (t - last_imu_time_);
-    last_imu_ = imu_.Sample(t, s, accel, estimator_.Attitude(s), config_.airframe.gravity);
+    last_imu_ = imu_.Sample(t, s, accel, estimator_.Attitude(s), config_.airframe.gravity,
+                            firmware_.State() != FlightState::kLanded && firmware_.State() != FlightState::kCrashed);
     velocity_at_last_imu_ = s.velocity;
     last_imu_time_ = t;
     out->imu.push_back(last_imu_);

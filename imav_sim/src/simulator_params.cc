@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "imav_common/config_paths.h"
+#include "imav_sim/sensor_profile.h"
 
 namespace imav::sim {
 namespace {
@@ -63,6 +64,10 @@ bool ReadSettings(const ros::NodeHandle& pnh, NodeletSettings* s, std::string* l
   r.Get("camera_mount_file", &s->camera_mount_file);
 
   SimulatorConfig& c = s->config;
+  // The profile first: it gives the defaults of what follows.
+  r.Get("sensor_profile", &s->sensor_profile);
+  std::string profile_error;
+  if (!ApplySensorProfile(s->sensor_profile, &c, &s->link, &profile_error)) e << profile_error << "; ";
   int seed = static_cast<int>(c.seed);
   r.Get("seed", &seed);
   if (seed < 0) e << "seed must be >= 0 (is " << seed << "); ";
@@ -102,14 +107,29 @@ bool ReadSettings(const ros::NodeHandle& pnh, NodeletSettings* s, std::string* l
   r.Get("imu_accel_noise_density", &c.imu.accel_noise_density);
   r.Get("imu_accel_bias_random_walk", &c.imu.accel_bias_random_walk);
   r.Get("imu_accel_turn_on_bias_sigma", &c.imu.accel_turn_on_bias_sigma);
+  r.Get("imu_internal_rate", &c.imu.internal_rate);
+  r.Get("imu_unit_spread", &c.imu.unit_spread);
+  r.Get("imu_vibration_gyro", &c.imu.vibration_gyro);
+  r.Get("imu_vibration_accel", &c.imu.vibration_accel);
+  r.Get("imu_vibration_frequency", &c.imu.vibration_frequency);
+  if (!(c.imu.unit_spread >= 0 && c.imu.unit_spread < 1)) e << "imu_unit_spread must be in [0, 1); ";
+  if (!(c.imu.internal_rate >= 0)) e << "imu_internal_rate must be >= 0; ";
+  if (!(c.imu.vibration_gyro >= 0 && c.imu.vibration_accel >= 0 && c.imu.vibration_frequency > 0)) {
+    e << "imu vibration amplitudes must be >= 0 and its frequency > 0; ";
+  }
   r.Get("sonar_noise_sigma", &c.sonar.noise_sigma);
   r.Get("sonar_min_range", &c.sonar.min_range);
   r.Get("sonar_max_range", &c.sonar.max_range);
+  r.Get("sonar_solids", &c.sonar.solids);
+  r.Get("sonar_edge_dropout", &c.sonar.edge_dropout);
+  if (!(c.sonar.edge_dropout >= 0 && c.sonar.edge_dropout <= 1)) e << "sonar_edge_dropout must be in [0, 1]; ";
   r.Get("navdata_velocity_noise_sigma", &c.navdata.velocity_noise_sigma);
   r.Get("navdata_velocity_bias_random_walk", &c.navdata.velocity_bias_random_walk);
   r.Deg("navdata_attitude_noise_sigma_deg", &c.navdata.attitude_noise_sigma);
   r.Deg("navdata_yaw_drift_random_walk_deg", &c.navdata.yaw_drift_random_walk);
   r.Get("navdata_altitude_noise_sigma", &c.navdata.altitude_noise_sigma);
+  r.Get("navdata_velocity_noise_height", &c.navdata.velocity_noise_height);
+  if (!(c.navdata.velocity_noise_height >= 0)) e << "navdata_velocity_noise_height must be >= 0; ";
 
   FirmwareParams& f = c.firmware;
   r.Deg("max_tilt_deg", &f.max_tilt);
@@ -127,6 +147,36 @@ bool ReadSettings(const ros::NodeHandle& pnh, NodeletSettings* s, std::string* l
   r.Get("crash_speed", &f.crash_speed);
   r.Get("crash_speed_ground", &f.crash_speed_ground);
   r.Get("mass", &c.airframe.mass);
+  r.Get("command_latency", &c.command_latency);
+  if (!(c.command_latency >= 0 && c.command_latency < 1.0)) e << "command_latency must be in [0, 1) s; ";
+
+  // The link and the driver (sensor_link.h).
+  LinkParams& k = s->link;
+  r.Get("stamp_on_arrival", &k.stamp_on_arrival);
+  r.Get("navdata_latency", &k.navdata.base);
+  r.Get("navdata_latency_jitter", &k.navdata.jitter);
+  r.Get("video_latency", &k.video.base);
+  r.Get("video_latency_jitter", &k.video.jitter);
+  r.Get("frame_drop_rate", &k.frame_drop_rate);
+  r.Get("freeze_rate", &k.freeze_rate);
+  r.Get("freeze_min", &k.freeze_min);
+  r.Get("freeze_max", &k.freeze_max);
+  r.Get("h264", &k.h264);
+  r.Get("h264_bitrate_kbps", &k.bitrate_kbps);
+  r.Get("h264_keyframe_interval", &k.keyframe_interval);
+  FaultParams& q = s->faults;
+  r.Get("fault_imu_spike_rate", &q.imu_spike_rate);
+  r.Get("fault_imu_spike_gyro", &q.imu_spike_gyro);
+  r.Get("fault_imu_spike_accel", &q.imu_spike_accel);
+  r.Get("fault_imu_stamp_glitch_at", &q.imu_stamp_glitch_at);
+  r.Get("fault_imu_stamp_glitch", &q.imu_stamp_glitch);
+  r.Get("fault_camera_freeze_at", &q.camera_freeze_at);
+  r.Get("fault_camera_freeze_s", &q.camera_freeze_s);
+  r.Get("fault_corrupt_images_at", &q.corrupt_images_at);
+  r.Get("fault_corrupt_images", &q.corrupt_images);
+  r.Get("fault_navdata_dropout_at", &q.navdata_dropout_at);
+  r.Get("fault_navdata_dropout_s", &q.navdata_dropout_s);
+  e << ValidateLink(k, q);
 
   RenderSettings& g = c.render;
   r.Get("render", &s->render);
