@@ -7,7 +7,7 @@ endif()
 
 # Independent of the code it tests: no imav_common (arena, camera model), no imav_sim (renderer),
 # no OpenGL. test/independence_test.cc checks the built library and tool for it.
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS imav_codec)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
@@ -15,7 +15,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES imav_imagery
+  LIBRARIES imav_imagery imav_imagery_h264
   DEPENDS OpenCV
 )
 
@@ -34,12 +34,17 @@ target_link_libraries(imav_imagery PUBLIC ${OpenCV_LIBS} PRIVATE yaml-cpp nlohma
 target_compile_definitions(imav_imagery PUBLIC IMAV_IMAGERY_CONFIG_DIR="${IMAV_IMAGERY_CONFIG_DIR}")
 imagery_strict(imav_imagery)
 
+# The H.264 round trip (imav_codec), apart: the generator links no codec.
+add_library(imav_imagery_h264 src/h264_round_trip.cc)
+target_link_libraries(imav_imagery_h264 PUBLIC imav_imagery PRIVATE imav_codec)
+imagery_strict(imav_imagery_h264)
+
 add_executable(imav_imagery_tool src/imagery_main.cc)
 set_target_properties(imav_imagery_tool PROPERTIES OUTPUT_NAME imav_imagery)
 target_link_libraries(imav_imagery_tool imav_imagery)
 imagery_strict(imav_imagery_tool)
 
-install(TARGETS imav_imagery
+install(TARGETS imav_imagery imav_imagery_h264
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS imav_imagery_tool RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -53,8 +58,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(imav_imagery_independence_test test/independence_test.cc)
   target_compile_definitions(imav_imagery_independence_test PRIVATE
     IMAGERY_LIBRARY="$<TARGET_FILE:imav_imagery>" IMAGERY_TOOL="$<TARGET_FILE:imav_imagery_tool>"
+    IMAGERY_H264_LIBRARY="$<TARGET_FILE:imav_imagery_h264>"
     IMAGERY_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(imav_imagery_independence_test gtest_main)
-  add_dependencies(imav_imagery_independence_test imav_imagery imav_imagery_tool)
+  add_dependencies(imav_imagery_independence_test imav_imagery imav_imagery_tool imav_imagery_h264)
   imagery_strict(imav_imagery_independence_test)
 endif()

@@ -1,4 +1,4 @@
-// The generator must share nothing with what it tests: the built library and tool link no OpenGL or
+// The generator must share nothing with what it tests: the built libraries and tool link no OpenGL or
 // OSMesa, no imav_sim and no imav_common (whose camera model the detector uses), load none of the
 // stack's libraries, use none of their symbols, and their sources include none of their headers
 // nor link them in CMake.
@@ -25,7 +25,9 @@ std::string Shell(const std::string& command) {
   return out;
 }
 
-const char* const kBinaries[] = {IMAGERY_LIBRARY, IMAGERY_TOOL};
+// The generator, its tool, and the H.264 round trip (which links imav_codec, the drone's video
+// link: a codec, not the code under test).
+const char* const kBinaries[] = {IMAGERY_LIBRARY, IMAGERY_TOOL, IMAGERY_H264_LIBRARY};
 
 // What the library and the tool ask the loader for themselves (readelf's NEEDED): OpenCV, yaml-cpp
 // and the C++ runtime, never a renderer or a library of the stack.
@@ -65,7 +67,8 @@ TEST(ImageryIndependence, UsesNoSymbolOfTheStackOrOfOpenGl) {
     std::istringstream lines(syms);
     for (std::string line; std::getline(lines, line);) {
       if (line.find("imav::") != std::string::npos) {
-        EXPECT_NE(line.find("imav::imagery::"), std::string::npos) << bin << ": " << line;
+        EXPECT_TRUE(line.find("imav::imagery::") != std::string::npos || line.find("imav::codec::") != std::string::npos)
+            << bin << ": " << line;
       }
       EXPECT_EQ(line.find("OSMesa"), std::string::npos) << bin << ": " << line;
       // Undefined (imported) OpenGL entry points: "U glClear" and the like.
