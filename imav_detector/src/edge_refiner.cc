@@ -571,6 +571,18 @@ bool RefineCorners(const cv::Mat& rgb, const LinearLut& lut, const FrameColours&
   double ss = 0.0, blur_sum = 0.0;
   int count = 0;
   const double support_reach = options.corner_support_px * px_scale;
+  // A side along the image border is the border's, not the frame's: the corners at its ends are
+  // not measured. Its coarse ends lie within the margin and one coarse pixel of the border.
+  std::array<bool, 4> cut{};
+  const double reach = options.border_margin_px * px_scale + 2.0 * blob.scale;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d a = camera.DistortPixel(Eigen::Vector2d(coarse_ideal[k].x, coarse_ideal[k].y));
+    const Eigen::Vector2d b = camera.DistortPixel(Eigen::Vector2d(coarse_ideal[(k + 1) % 4].x, coarse_ideal[(k + 1) % 4].y));
+    const double w = camera.width - 1.0, h = camera.height - 1.0;
+    cut[k] = (a.x() < reach && b.x() < reach) || (a.x() > w - reach && b.x() > w - reach) ||
+             (a.y() < reach && b.y() < reach) || (a.y() > h - reach && b.y() > h - reach);
+    out->open_side[k] = open[k];
+  }
   for (int k = 0; k < 4; ++k) {
     out->undistorted[k] = ideal[k];
     out->raw[k] = camera.DistortPixel(ideal[k]);
@@ -581,7 +593,7 @@ bool RefineCorners(const cv::Mat& rgb, const LinearLut& lut, const FrameColours&
     }
     // Corner k joins side k-1 (ending at it) and side k (starting at it): both need edge points near it.
     out->valid[k] = near_end[(k + 3) % 4] <= support_reach && near_start[k] <= support_reach &&
-                    camera.InImage(out->raw[k], options.border_margin_px);
+                    !cut[(k + 3) % 4] && !cut[k] && camera.InImage(out->raw[k], options.border_margin_px);
     const double blur = 0.5 * (side_blur[(k + 3) % 4] + side_blur[k]);
     const double fit = CornerSigma(lines[(k + 3) % 4], lines[k], ideal[k]);
     const double floor = options.corner_sigma_floor_px + options.corner_sigma_blur_ratio * blur;

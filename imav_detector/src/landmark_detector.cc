@@ -61,6 +61,12 @@ bool LandmarkDetector::WholeFrame(const cv::Mat& rgb, const ColourCandidate& c, 
                      &refine_ws_, &r)) {
     return false;
   }
+  // Only the door has a side without a bar, its bottom (side 2, BR to BL; the roll stays within
+  // ±45°). Any other side without a band is hidden or cut: where it meets its neighbours is not
+  // where the frame's corners are, so those corners are not reported.
+  for (int k = 0; k < 4; ++k) {
+    if (r.open_side[k] && !(c.colour == kRed && k == 2)) r.valid[k] = r.valid[(k + 1) % 4] = false;
+  }
   int valid = 0;
   for (int k = 0; k < 4; ++k) valid += r.valid[k];
   if (valid == 0) return false;

@@ -59,6 +59,9 @@ struct RefinedCorners {
   std::array<Eigen::Vector2d, 4> raw, undistorted;  // TL TR BR BL
   std::array<double, 4> sigma_px{};
   std::array<bool, 4> valid{};
+  // Side k (corner k to corner k+1) had no band along its middle: measured at its bars' ends
+  // (the door's bottom), or hidden by something in front of it.
+  std::array<bool, 4> open_side{};
   double support = 0.0;      // mean fraction of a side's profiles that found the edge
   double residual_px = 0.0;  // RMS distance of the edge points to their lines (undistorted)
   double blur_px = 0.0;      // the edges' mean blur (sigma of a Gaussian step)
