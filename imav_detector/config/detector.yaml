@@ -45,8 +45,8 @@ border_margin_px: 2.0      # blobs this close to the border are cut by it (parti
 
 # Corner sigma^2 = (line fit)^2 + (corner_sigma_floor_px + corner_sigma_blur_ratio * blur)^2.
 edge_point_sigma_px: 0.05     # floor of the edge points' scatter about their line
-corner_sigma_floor_px: 0.05
-corner_sigma_blur_ratio: 0.1
+corner_sigma_floor_px: 0.08
+corner_sigma_blur_ratio: 0.15
 
 # Partial frames (cut by the border or hidden in part): their visible corners, flagged valid.
 report_partial: true

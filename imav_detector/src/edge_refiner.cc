@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
-#include <cstdio>
-#include <cstdlib>
 
 namespace imav::detector {
 namespace {
@@ -40,20 +38,27 @@ bool FitLineOnce(const std::vector<Eigen::Vector2d>& pts, const std::vector<char
   line->n = Eigen::Vector2d(-line->dir.y(), line->dir.x());
   line->centroid = mean;
   line->c = line->n.dot(mean);
-  double ss = 0.0, tt = 0.0;
+  double ss = 0.0, tt = 0.0, lag1 = 0.0, previous = 0.0;
+  bool has_previous = false;
   line->t_min = 1e300, line->t_max = -1e300;
   for (size_t i = 0; i < pts.size(); ++i) {
     if (!use[i]) continue;
     const double d = line->n.dot(pts[i]) - line->c, t = line->dir.dot(pts[i] - mean);
     ss += d * d, tt += t * t;
+    if (has_previous) lag1 += d * previous;
+    previous = d, has_previous = true;
     line->t_min = std::min(line->t_min, t), line->t_max = std::max(line->t_max, t);
   }
   line->count = m;
   line->rms = std::sqrt(ss / m);
   if (tt <= 0.0) return false;
   // The scatter about the line (never below the locator's own precision), inflated because
-  // neighbouring profiles see the same blurred, noisy pixels.
-  const double s2 = std::max(ss / std::max(1, m - 2), point_sigma * point_sigma) * inflation;
+  // neighbouring profiles see the same blurred, noisy pixels, and by what the residuals show of
+  // it: points in order along the side with lag-1 correlation rho (compression blocks, texture
+  // under the edge) average like m (1 - rho) / (1 + rho) independent ones (an AR(1) sequence).
+  const double rho = ss > 0.0 ? std::clamp(lag1 / ss, 0.0, 0.9) : 0.0;
+  const double correlation = std::max(inflation, (1.0 + rho) / (1.0 - rho));
+  const double s2 = std::max(ss / std::max(1, m - 2), point_sigma * point_sigma) * correlation;
   line->var_offset = s2 / m;
   line->var_angle = s2 / tt;
   return true;
@@ -399,9 +404,14 @@ bool RefineCorners(const cv::Mat& rgb, const LinearLut& lut, const FrameColours&
       if (ws->points.size() < 3) return Fail(out, "a side has fewer than 3 edge points");
       std::vector<float> blur(ws->blur.begin(), ws->blur.end());
       side_blur[k] = Median(&blur);
-      // Profiles closer than the blur's reach share noise: inflate their scatter.
-      const double inflation = std::max(1.0, 2.0 * side_blur[k] / std::max(0.5, spacing[k]));
-      if (!FitLine(ws->points, gate, options.edge_point_sigma_px, inflation, &ws->inlier, &lines[k])) {
+      // Profiles closer than the blur's reach share noise: inflate their scatter. A side without a
+      // band is measured at its two bars' ends: their points are two measurements, not many.
+      const double inflation = open[k] ? std::max(1.0, 0.5 * static_cast<double>(ws->points.size()))
+                                       : std::max(1.0, 2.0 * side_blur[k] / std::max(0.5, spacing[k]));
+      // A bar's end on the floor: the step runs along the bar, where the floor's shading and the
+      // blur smear it; its crossing is not better than half the blur.
+      const double point_sigma = open[k] ? std::max(options.edge_point_sigma_px, 0.5 * side_blur[k]) : options.edge_point_sigma_px;
+      if (!FitLine(ws->points, gate, point_sigma, inflation, &ws->inlier, &lines[k])) {
         return Fail(out, "no line fits a side's edge points");
       }
       if (!open[k] && lines[k].t_max - lines[k].t_min < options.min_side_support * length) {
@@ -517,7 +527,6 @@ bool RefineCorners(const cv::Mat& rgb, const LinearLut& lut, const FrameColours&
           widths.push_back(static_cast<float>(w));
         }
         const double w = Median(&widths);
-        if (getenv("IMAV_DEBUG")) fprintf(stderr, "pass %d open %d end %d width %.1f\n", pass, k, end, w);
         if (w < 1.5) continue;
         const float min_contrast = static_cast<float>(std::max(options.min_edge_contrast, 0.1 * frame_contrast));
         for (const double fw : {0.3, 0.5, 0.7}) {
@@ -540,11 +549,6 @@ bool RefineCorners(const cv::Mat& rgb, const LinearLut& lut, const FrameColours&
           for (int i = 0; i < len; ++i) f[i] = u.dot(c[i]);
           auto at = [&](double t) { return u.dot(LinearAt(rgb, lut, p + t * nd)); };
           double t_edge = 0, blur = 0;
-          if (getenv("IMAV_DEBUG")) {
-            fprintf(stderr, "   fw %.1f contrast min %.3f:", fw, min_contrast);
-            for (int i = 0; i < len; ++i) fprintf(stderr, " %.3f", f[i]);
-            fprintf(stderr, "\n");
-          }
           if (!CrossingOnProfile(f, radius, min_contrast, at, &t_edge, &blur)) continue;
           const Eigen::Vector2d point = q + (t_edge / stretch) * e;
           ws->points.push_back(point);
@@ -553,9 +557,7 @@ bool RefineCorners(const cv::Mat& rgb, const LinearLut& lut, const FrameColours&
           ++ends_found[end];
         }
       }
-      if (getenv("IMAV_DEBUG")) fprintf(stderr, "   ends %d %d\n", ends_found[0], ends_found[1]);
       if (ends_found[0] < 2 || ends_found[1] < 2) return Fail(out, "a bar's end on the side without a band was not found");
-      spacing[k] = length;  // the points of one end are not independent of each other
       if (!finish_side(k, length)) return false;
     }
     std::array<Eigen::Vector2d, 4> next;

@@ -53,8 +53,8 @@ struct DetectorOptions {
   // Corner uncertainty: sigma^2 = (line fit, points inflated for their correlation)^2 +
   // (corner_sigma_floor_px + corner_sigma_blur_ratio * the edges' blur)^2.
   double edge_point_sigma_px = 0.05;  // floor of the edge points' scatter about their line
-  double corner_sigma_floor_px = 0.05;
-  double corner_sigma_blur_ratio = 0.1;
+  double corner_sigma_floor_px = 0.08;
+  double corner_sigma_blur_ratio = 0.15;
 
   // Partial frames: cut by the image border, or partly hidden.
   bool report_partial = true;
