@@ -59,8 +59,12 @@ endif()
 if(TARGET imav_imagery)
   add_library(imav_detector_imagery_eval STATIC test/imagery_eval.cc test/imagery_sets.cc)
   target_include_directories(imav_detector_imagery_eval PUBLIC test)
-  target_link_libraries(imav_detector_imagery_eval PUBLIC imav_detector imav_imagery)
+  target_link_libraries(imav_detector_imagery_eval PUBLIC imav_detector imav_imagery imav_imagery_h264)
   imav_strict(imav_detector_imagery_eval)
+  # Speed at 640x360 and 1280x720 on the independent pictures (one core).
+  add_executable(imav_detector_imagery_benchmark benchmarks/imagery_benchmark.cc)
+  target_link_libraries(imav_detector_imagery_benchmark imav_detector_imagery_eval benchmark::benchmark)
+  imav_strict(imav_detector_imagery_benchmark)
   add_executable(imav_detector_imagery_report test/imagery_report_main.cc)
   target_link_libraries(imav_detector_imagery_report imav_detector_imagery_eval)
   imav_strict(imav_detector_imagery_report)
@@ -92,6 +96,13 @@ if(CATKIN_ENABLE_TESTING)
     ${OpenCV_LIBS} gtest_main)
   add_dependencies(imav_detector_cli_test detect_landmarks)
   imav_strict(imav_detector_cli_test)
+
+  # issue #19's thresholds on imav_imagery's pictures, fixed seeds.
+  if(TARGET imav_detector_imagery_eval)
+    catkin_add_gtest(imav_detector_imagery_test test/imagery_detection_test.cc)
+    target_link_libraries(imav_detector_imagery_test imav_detector_imagery_eval gtest_main)
+    imav_strict(imav_detector_imagery_test)
+  endif()
 
   add_rostest_gtest(detector_nodelet_rostest test/detector_nodelet.test test/detector_nodelet_rostest.cc
     test/rendered_scenes.cc)

@@ -1,4 +1,4 @@
-// The whole detection (colour and shape filters, subpixel refinement) on 640x360 rgb8 frames the
+// The whole detection (colour filter, frame structure, subpixel refinement) on 640x360 rgb8 frames the
 // simulator's renderer draws in setup: the door and window from 3 to 14 m, straight and turned,
 // default lighting with sensor noise. Run on one core, e.g.
 //   taskset -c 0 imav_detector_benchmark --benchmark_min_time=2 --benchmark_repetitions=5

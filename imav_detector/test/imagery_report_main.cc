@@ -1,14 +1,18 @@
 // imav_detector_imagery_report: the detector on imav_imagery's pictures, with per-condition tables.
-//   imav_detector_imagery_report [--set NAME:A-B]... [--markdown FILE] [--errors] [--dump DIR]
+//   imav_detector_imagery_report [--set NAME:A-B]... [--option NAME=VALUE]... [--markdown FILE]
+//                                [--corners FILE.csv] [--errors] [--dump DIR]
 // Sets: full, partial, negative (the generator's kinds), jpeg40 (full views at JPEG quality 40),
-// h264 (full views through H.264, when a codec is built in), full720 (full views at 1280x720).
+// h264 (full views through H.264 at 4000 kbit/s, imav_codec), full720 (full views at 1280x720).
 // Without --set: the CI test's seeds (imagery_detection_test.cc). --dump writes the images that
-// had an error, with the detections drawn, and their truth lines.
+// had an error, with the detections drawn, and their truth lines. --option sets a DetectorOptions
+// field by its config/detector.yaml name (to try values before changing a default). --corners writes
+// every graded corner: set, seed, frame, corner, error u and v (px), sigma, distance, compression.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -19,9 +23,31 @@
 using namespace imav::detector;
 using namespace imav::detector::test;
 
+namespace {
+
+// "name=value" onto the option of that name; false for an unknown name, a bad value or options
+// that Validate() refuses.
+bool SetOption(const std::string& text, DetectorOptions* options) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) return false;
+  const std::string name = text.substr(0, eq), value = text.substr(eq + 1);
+  bool found = false, parsed = false;
+  VisitOptions(options, [&](const char* n, auto* field) {
+    if (name != n) return;
+    found = true;
+    std::istringstream in(value);
+    in >> std::boolalpha >> *field;
+    parsed = !in.fail() && in.peek() == EOF;
+  });
+  return found && parsed && options->Validate().empty();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   std::vector<SetSpec> sets;
-  std::string markdown, dump;
+  DetectorOptions options;
+  std::string markdown, dump, corners_csv;
   bool errors = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -32,6 +58,13 @@ int main(int argc, char** argv) {
         return 2;
       }
       sets.push_back(s);
+    } else if (a == "--option" && i + 1 < argc) {
+      if (!SetOption(argv[++i], &options)) {
+        std::cerr << "bad --option " << argv[i] << "\n";
+        return 2;
+      }
+    } else if (a == "--corners" && i + 1 < argc) {
+      corners_csv = argv[++i];
     } else if (a == "--markdown" && i + 1 < argc) {
       markdown = argv[++i];
     } else if (a == "--dump" && i + 1 < argc) {
@@ -39,7 +72,8 @@ int main(int argc, char** argv) {
     } else if (a == "--errors") {
       errors = true;
     } else {
-      std::cerr << "usage: imav_detector_imagery_report [--set NAME:A-B]... [--markdown FILE] [--errors] [--dump DIR]\n";
+      std::cerr << "usage: imav_detector_imagery_report [--set NAME:A-B]... [--option NAME=VALUE]... [--markdown FILE] "
+                   "[--corners FILE.csv] [--errors] [--dump DIR]\n";
       return 2;
     }
   }
@@ -47,7 +81,7 @@ int main(int argc, char** argv) {
   std::map<std::string, std::vector<ImageRecord>> by_set;
   std::vector<ImageRecord> all;
   for (const SetSpec& s : sets) {
-    ImagerySet run(s);
+    ImagerySet run(s, options);
     for (uint64_t seed = s.first; seed <= s.last; ++seed) {
       imav::imagery::GeneratedImage img;
       const ImageRecord r = run.Run(seed, &img);
@@ -67,6 +101,19 @@ int main(int argc, char** argv) {
       }
       by_set[s.name].push_back(r);
       all.push_back(r);
+    }
+  }
+  if (!corners_csv.empty()) {
+    std::ofstream csv(corners_csv);
+    csv << "set,seed,frame,corner,ex,ey,sigma,distance_m,fully_visible,identity_ok,compression\n";
+    for (const auto& [name, recs] : by_set) {
+      for (const ImageRecord& r : recs) {
+        for (const CornerRecord& c : r.corners) {
+          csv << name << "," << r.conditions.seed << "," << c.frame << "," << c.corner << "," << c.ex << "," << c.ey << ","
+              << c.sigma << "," << c.distance_m << "," << c.frame_fully_visible << "," << c.identity_ok << ","
+              << imav::imagery::CompressionName(r.conditions.effects.compression) << "\n";
+        }
+      }
     }
   }
   std::ostringstream md;

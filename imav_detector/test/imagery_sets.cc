@@ -22,25 +22,26 @@ bool ParseSet(const std::string& text, SetSpec* out) {
 }
 
 std::vector<SetSpec> CiSets() {
-  return {{"full", 1, 160}, {"partial", 1, 60}, {"negative", 1, 100}, {"jpeg40", 1, 30}, {"full720", 1, 16}};
+  return {{"full", 1, 160}, {"partial", 1, 60}, {"negative", 1, 100}, {"jpeg40", 1, 30}, {"h264", 1, 30},
+          {"full720", 1, 16}};
 }
 
-ImagerySet::ImagerySet(const SetSpec& spec) : spec_(spec) {
+ImagerySet::ImagerySet(const SetSpec& spec, const DetectorOptions& options) : spec_(spec) {
   const std::string dir = IMAV_IMAGERY_CONFIG_DIR;
   CameraSpec camera = ReadCameraYaml(dir + "/ardrone_front.yaml");
   if (spec.name == "full720") camera = ScaleCamera(camera, 1280, 720);
   if (spec.name == "partial") kind_ = ViewKind::kPartial;
   if (spec.name == "negative") kind_ = ViewKind::kNegative;
   if (spec.name == "jpeg40") overrides_.jpeg_quality = 40;
-  if (spec.name == "h264") overrides_.h264 = true, available_ = false;
+  if (spec.name == "h264") overrides_.h264 = true, h264_ = MakeH264RoundTrip(4000);
   generator_ = std::make_unique<Generator>(ReadArenaYaml(dir + "/arena.yaml"), camera);
-  detector_ = std::make_unique<LandmarkDetector>(DetectorOptions(), DetectorCamera(camera));
+  detector_ = std::make_unique<LandmarkDetector>(options, DetectorCamera(camera));
 }
 
 ImageRecord ImagerySet::Run(uint64_t seed, GeneratedImage* image) {
   GeneratedImage local;
   GeneratedImage& img = image ? *image : local;
-  img = generator_->Generate(kind_, seed, overrides_);
+  img = generator_->Generate(kind_, seed, overrides_, h264_ ? &h264_ : nullptr);
   std::vector<FrameDetection> out;
   std::string error;
   const auto t0 = std::chrono::steady_clock::now();

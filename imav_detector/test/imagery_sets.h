@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "imagery_eval.h"
+#include "imav_imagery/h264_round_trip.h"
 
 namespace imav::detector::test {
 
@@ -23,10 +24,9 @@ std::vector<SetSpec> CiSets();
 // A set's generator and detector (one camera each), ready to grade seeds.
 class ImagerySet {
  public:
-  explicit ImagerySet(const SetSpec& spec);
+  explicit ImagerySet(const SetSpec& spec, const DetectorOptions& options = DetectorOptions());
   ImageRecord Run(uint64_t seed, imav::imagery::GeneratedImage* image = nullptr);
   const SetSpec& spec() const { return spec_; }
-  bool available() const { return available_; }  // false: h264 without a codec
 
  private:
   SetSpec spec_;
@@ -34,7 +34,7 @@ class ImagerySet {
   imav::imagery::Overrides overrides_;
   std::unique_ptr<imav::imagery::Generator> generator_;
   std::unique_ptr<LandmarkDetector> detector_;
-  bool available_ = true;
+  imav::imagery::H264RoundTrip h264_;  // the h264 set's (imav_codec, 4000 kbit/s)
 };
 
 // One row per set: the Markdown table of imagery_eval.h's columns.
