@@ -1,0 +1,5 @@
+<library path="lib/libimav_driver_nodelets">
+  <class name="imav_driver/DriverAdapter" type="imav::driver::DriverAdapterNodelet" base_class_type="nodelet::Nodelet">
+    <description>The ardrone_autonomy driver's navdata into the stack's navdata and altitude.</description>
+  </class>
+</library>
