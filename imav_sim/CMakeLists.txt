@@ -6,7 +6,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib rosgraph_msgs std_msgs geometry_msgs
-  sensor_msgs nav_msgs tf2 tf2_ros imav_msgs imav_common imav_codec)
+  sensor_msgs nav_msgs tf2 tf2_ros ardrone_autonomy imav_msgs imav_common imav_codec)
 find_package(Eigen3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
@@ -16,7 +16,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES imav_sim_render imav_sim
   CATKIN_DEPENDS roscpp nodelet rosgraph_msgs std_msgs geometry_msgs sensor_msgs nav_msgs tf2 tf2_ros
-    imav_msgs imav_common imav_codec
+    ardrone_autonomy imav_msgs imav_common imav_codec
 )
 
 include(cmake/render.cmake)  # the OSMesa camera renderer: target imav_sim_render

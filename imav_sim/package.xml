@@ -16,6 +16,7 @@
   <depend>nav_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
+  <depend>ardrone_autonomy</depend>
   <depend>imav_msgs</depend>
   <depend>imav_common</depend>
   <depend>imav_codec</depend>

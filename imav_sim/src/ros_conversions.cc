@@ -90,6 +90,27 @@ imav_msgs::NavdataPtr ToNavdataMsg(const NavdataSample& s) {
   return m;
 }
 
+ardrone_autonomy::NavdataPtr ToDriverNavdataMsg(const NavdataSample& s) {
+  const imav_msgs::NavdataPtr ours = ToNavdataMsg(s);
+  auto m = boost::make_shared<ardrone_autonomy::Navdata>();
+  m->header = ours->header;
+  m->header.frame_id = "ardrone_base_link";
+  m->state = ours->state == imav_msgs::Navdata::CRASHED ? uint32_t{imav_msgs::Navdata::UNKNOWN} : uint32_t{ours->state};
+  m->batteryPercent = ours->batteryPercent;
+  m->rotX = ours->rotX;
+  m->rotY = ours->rotY;
+  m->rotZ = ours->rotZ;
+  m->altd = ours->altd;
+  m->vx = ours->vx;
+  m->vy = ours->vy;
+  m->vz = ours->vz;
+  m->ax = ours->ax;
+  m->ay = ours->ay;
+  m->az = ours->az;
+  m->tm = static_cast<float>(s.stamp * 1e6);  // microseconds of the drone's own clock
+  return m;
+}
+
 sensor_msgs::RangePtr ToRangeMsg(const SonarSample& s, const SonarParams& params) {
   auto m = boost::make_shared<sensor_msgs::Range>();
   m->header.stamp = ros::Time(s.stamp);

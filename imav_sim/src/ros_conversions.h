@@ -2,6 +2,7 @@
 // publish as a shared pointer and never touch again (zero copy in the nodelet manager).
 #pragma once
 
+#include <ardrone_autonomy/Navdata.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <imav_msgs/Collision.h>
@@ -23,6 +24,9 @@ VelocityCommand FromTwist(const geometry_msgs::Twist& twist);
 
 sensor_msgs::ImuPtr ToImuMsg(const ImuSample& s, double orientation_sigma);
 imav_msgs::NavdataPtr ToNavdataMsg(const NavdataSample& s);
+// The same in the real driver's own message (driver_format): state as the driver's code (a crash
+// is 0, unknown, as the drone reports an emergency), frame ardrone_base_link.
+ardrone_autonomy::NavdataPtr ToDriverNavdataMsg(const NavdataSample& s);
 sensor_msgs::RangePtr ToRangeMsg(const SonarSample& s, const SonarParams& params);
 nav_msgs::OdometryPtr ToOdometryMsg(const GroundTruthSample& s);
 geometry_msgs::TransformStamped ToTransformStamped(const GroundTruthSample& s);

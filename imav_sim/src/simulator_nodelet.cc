@@ -20,6 +20,11 @@
 // on; ~reset ends the simulation and starts a new one at t = 0 with the parameters as they are now
 // (seed, start pose, lighting, ...), which waits for its tick listeners as at launch. The
 // simulation's threads never take the module's lock.
+// ~driver_format (false; read once, at load): the real driver's interface instead of ours, for
+// software-in-the-loop tests of launch/drone.launch: navdata as ardrone_autonomy/Navdata, no sonar
+// topic, images also on ardrone/image_raw and ardrone/camera_info, stamps on the wall clock (the
+// simulation's time plus the wall time of its start, as the driver stamps on arrival), and no
+// /clock and no sim/tick. It needs lockstep false. Ground truth is still published, for the test.
 #include <geometry_msgs/Twist.h>
 #include <imav_msgs/SimTick.h>
 #include <nodelet/nodelet.h>
@@ -67,10 +72,18 @@ class SimulatorNodelet : public Module {
   bool Setup(std::string*) override {
     ros::NodeHandle& nh = getNodeHandle();
     UseOwnHeartbeat();
-    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    getPrivateNodeHandle().param("driver_format", driver_format_, false);
     imu_pub_ = nh.advertise<sensor_msgs::Imu>(topics::kImu, 100);
-    navdata_pub_ = nh.advertise<imav_msgs::Navdata>(topics::kNavdata, 50);
-    sonar_pub_ = nh.advertise<sensor_msgs::Range>(topics::kSonar, 50);
+    if (driver_format_) {
+      NODELET_INFO("driver_format: the ardrone_autonomy driver's topics, types and wall-clock stamps");
+      navdata_pub_ = nh.advertise<ardrone_autonomy::Navdata>(topics::kNavdata, 50);
+      driver_image_pub_ = nh.advertise<sensor_msgs::Image>(kDriverImage, 5);
+      driver_info_pub_ = nh.advertise<sensor_msgs::CameraInfo>(kDriverCameraInfo, 5);
+    } else {
+      clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+      navdata_pub_ = nh.advertise<imav_msgs::Navdata>(topics::kNavdata, 50);
+      sonar_pub_ = nh.advertise<sensor_msgs::Range>(topics::kSonar, 50);
+    }
     image_pub_ = nh.advertise<sensor_msgs::Image>(topics::kFrontImage, 5);
     info_pub_ = nh.advertise<sensor_msgs::CameraInfo>(topics::kFrontCameraInfo, 5);
     gt_pub_ = nh.advertise<nav_msgs::Odometry>(topics::kGroundTruth, 50);
@@ -117,7 +130,14 @@ class SimulatorNodelet : public Module {
     }
     if (settings.distractors) settings.config.render.distractors = DefaultDistractors(arena_);
     bool sim_time = false;
-    if (!ros::param::get("/use_sim_time", sim_time) || !sim_time) {
+    ros::param::get("/use_sim_time", sim_time);
+    if (driver_format_ && settings.lockstep) {
+      *error = "driver_format needs lockstep false: the real driver has no sim/tick";
+      return false;
+    }
+    if (driver_format_ && sim_time) {
+      NODELET_WARN("driver_format publishes no /clock, yet /use_sim_time is true: the stack's clock will not run");
+    } else if (!driver_format_ && !sim_time) {
       NODELET_WARN("/use_sim_time is not true: the other nodes will not follow this simulator's /clock");
     }
     settings_ = settings;
@@ -193,6 +213,8 @@ class SimulatorNodelet : public Module {
   }
 
   ros::Time SimNow() const { return ros::Time(sim_now_.load()); }
+  // A stamp as published: the simulation's time, or with driver_format the wall clock's.
+  double Stamp(double sim_t) const { return driver_format_ ? sim_t + stamp_offset_.load() : sim_t; }
 
   void OnCmdVel(const geometry_msgs::TwistConstPtr& msg) {
     if (!TakeInput(SimNow())) return;
@@ -253,6 +275,7 @@ class SimulatorNodelet : public Module {
   }
 
   void PublishClock(double t) {
+    if (driver_format_) return;  // the driver's stack runs on the wall clock
     auto clock = boost::make_shared<rosgraph_msgs::Clock>();
     clock->clock = ros::Time(t);
     clock_pub_.publish(clock);
@@ -264,24 +287,31 @@ class SimulatorNodelet : public Module {
     for (const Arrived<ImuSample>& a : delivery->imu) {
       PublishClock(a.arrival);
       ImuSample s = a.sample;
-      s.stamp = a.stamp;
+      s.stamp = Stamp(a.stamp);
       imu_pub_.publish(ToImuMsg(s, settings_.config.navdata.attitude_noise_sigma));
     }
     for (const Arrived<NavdataSample>& a : delivery->navdata) {
       NavdataSample s = a.sample;
-      s.stamp = a.stamp;
-      navdata_pub_.publish(ToNavdataMsg(s));
+      s.stamp = Stamp(a.stamp);
+      if (driver_format_) {
+        navdata_pub_.publish(ToDriverNavdataMsg(s));
+      } else {
+        navdata_pub_.publish(ToNavdataMsg(s));
+      }
     }
     for (const Arrived<SonarSample>& a : delivery->sonar) {
+      if (driver_format_) break;  // the driver has no sonar topic: altd in navdata is all
       SonarSample s = a.sample;
       s.stamp = a.stamp;
       sonar_pub_.publish(ToRangeMsg(s, settings_.config.sonar));
     }
-    for (const GroundTruthSample& s : out->ground_truth) {
+    for (GroundTruthSample s : out->ground_truth) {
+      s.stamp = Stamp(s.stamp);
       gt_pub_.publish(ToOdometryMsg(s));
       tf_->sendTransform(ToTransformStamped(s));
     }
-    for (const CollisionEvent& e : out->collisions) {
+    for (CollisionEvent e : out->collisions) {
+      e.stamp = Stamp(e.stamp);
       NODELET_WARN("t=%.3f: collision %u with %s (%s) at %.2f m/s%s", e.stamp, e.count, e.with.c_str(),
                    e.solid.c_str(), e.impact_speed, e.crashed ? ": CRASHED" : "");
       collision_pub_.publish(ToCollisionMsg(e));
@@ -294,16 +324,21 @@ class SimulatorNodelet : public Module {
     for (DeliveredFrame& d : delivery->frames) {
       CameraFrame& f = d.frame;
       auto exposure = boost::make_shared<sensor_msgs::TimeReference>();
-      exposure->header.stamp = ros::Time(d.stamp);
-      exposure->time_ref = ros::Time(f.stamp);
+      exposure->header.stamp = ros::Time(Stamp(d.stamp));
+      exposure->time_ref = ros::Time(Stamp(f.stamp));
       exposure->source = "exposure";
       image_time_pub_.publish(exposure);
-      f.stamp = d.stamp;  // as the driver stamps it: the image, its camera_info and its truth alike
+      f.stamp = Stamp(d.stamp);  // as the driver stamps it: the image, its camera_info and its truth alike
       if (f.rendered) {
-        image_pub_.publish(ToImageMsg(&f, sim.Camera(), d.corruption));
+        const sensor_msgs::ImagePtr image = ToImageMsg(&f, sim.Camera(), d.corruption);
         auto info = boost::make_shared<sensor_msgs::CameraInfo>(camera_info_);
         info->header.stamp = ros::Time(f.stamp);
+        image_pub_.publish(image);
         info_pub_.publish(info);
+        if (driver_format_) {  // the driver's active-camera topics carry the same frame
+          driver_image_pub_.publish(image);
+          driver_info_pub_.publish(info);
+        }
         tick->image_published = true;
         tick->image_stamp = ros::Time(f.stamp);
       } else if (sim.HasRenderer() && Throttle("render", 5.0)) {
@@ -315,7 +350,7 @@ class SimulatorNodelet : public Module {
       std::lock_guard<std::mutex> lock(ack_mutex_);
       newest_tick_ = tick->header.stamp;
     }
-    tick_pub_.publish(tick);
+    if (!driver_format_) tick_pub_.publish(tick);
     Produced(tick->header.stamp);
   }
 
@@ -392,6 +427,7 @@ class SimulatorNodelet : public Module {
     PeriodOutput out;
     bool cut_logged = false;
     auto wall_start = std::chrono::steady_clock::now();
+    stamp_offset_ = driver_format_ ? ros::WallTime::now().toSec() : 0.0;  // sim t = 0 is now
     while (!stop_ && ros::ok()) {
       if (paused_) wall_start += Park();
       if (stop_) break;
@@ -485,8 +521,12 @@ class SimulatorNodelet : public Module {
   CameraMount mount_;
   sensor_msgs::CameraInfo camera_info_;
 
+  static constexpr const char* kDriverImage = "ardrone/image_raw";          // the driver's active camera
+  static constexpr const char* kDriverCameraInfo = "ardrone/camera_info";
+  bool driver_format_ = false;
+  std::atomic<double> stamp_offset_{0.0};  // driver_format: wall s at sim t = 0
   ros::Publisher clock_pub_, imu_pub_, navdata_pub_, sonar_pub_, image_pub_, info_pub_, gt_pub_, corners_pub_,
-      image_time_pub_, collision_pub_, tick_pub_;
+      image_time_pub_, collision_pub_, tick_pub_, driver_image_pub_, driver_info_pub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
   ros::Subscriber cmd_sub_, takeoff_sub_, land_sub_, reset_sub_, ack_sub_;
   ros::CallbackQueue input_queue_;
