@@ -5,29 +5,31 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib std_msgs sensor_msgs ardrone_autonomy imav_msgs
-  imav_common)
+find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib std_msgs std_srvs sensor_msgs nav_msgs
+  ardrone_autonomy imav_msgs imav_common)
+find_package(Eigen3 REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES imav_driver
-  CATKIN_DEPENDS roscpp nodelet std_msgs sensor_msgs ardrone_autonomy imav_msgs imav_common
+  CATKIN_DEPENDS roscpp nodelet std_msgs std_srvs sensor_msgs nav_msgs ardrone_autonomy imav_msgs imav_common
 )
 
 # The ROS-free core.
-add_library(imav_driver src/navdata_adapter.cc)
-target_include_directories(imav_driver PUBLIC include)
+add_library(imav_driver src/navdata_adapter.cc src/safety_gate.cc)
+target_include_directories(imav_driver PUBLIC include ${EIGEN3_INCLUDE_DIR})
+target_link_libraries(imav_driver PUBLIC imav_common)
 imav_strict(imav_driver)
 
 # Glue: the nodelets.
-add_library(imav_driver_nodelets src/driver_adapter_nodelet.cc)
+add_library(imav_driver_nodelets src/driver_adapter_nodelet.cc src/safety_nodelet.cc)
 target_include_directories(imav_driver_nodelets PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(imav_driver_nodelets imav_driver ${catkin_LIBRARIES})
 add_dependencies(imav_driver_nodelets ${catkin_EXPORTED_TARGETS})
 imav_strict(imav_driver_nodelets)
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(imav_driver_test test/navdata_adapter_test.cc)
+  catkin_add_gtest(imav_driver_test test/navdata_adapter_test.cc test/safety_gate_test.cc)
   target_link_libraries(imav_driver_test imav_driver gtest_main)
   imav_strict(imav_driver_test)
   # The driver's message: its md5sum, and ours stepping aside for the driver's own package.

@@ -10,7 +10,10 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>eigen</depend>
   <depend>ardrone_autonomy</depend>
   <depend>imav_msgs</depend>
   <depend>imav_common</depend>
