@@ -9,6 +9,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # Every launch file is checked (packages, nodes, arguments), so none rots unnoticed.
   roslaunch_add_file_check(mission.launch)
+  roslaunch_add_file_check(drone.launch)
   roslaunch_add_file_check(rviz.launch)  # scripts/setup.sh installs rviz
   # End to end: the whole stack flies the mission; each test judges the result JSON.
   add_rostest(test/mission_default.test)
@@ -26,6 +27,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/module_freeze_detector.test)
   add_rostest(test/module_stall_detector.test)
   add_rostest(test/mission_ekf_recover.test)
+  # Software in the loop: drone.launch (the real drone's stack) flies the free-running simulator
+  # in the driver's format; only the test reads ground truth (about 35-65 s).
+  add_rostest(test/drone_sitl.test)
   # The default stack cannot be reached from another network namespace; the opened one can.
   catkin_run_tests_target("pytest" network_exposure "pytest-network_exposure.xml"
     COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/network_exposure --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-network_exposure.xml"

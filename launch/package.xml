@@ -15,6 +15,7 @@
   <exec_depend>imav_pnp</exec_depend>
   <exec_depend>imav_ekf</exec_depend>
   <exec_depend>imav_mission</exec_depend>
+  <exec_depend>imav_driver</exec_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>

@@ -14,7 +14,13 @@ constexpr uint32_t kLanded = 2, kFlying = 3, kHovering = 4;
 Geofence Box10() { return Geofence{Eigen::Vector3d(-2, -6, -2), Eigen::Vector3d(15.9, 6, 3)}; }
 
 // A gate whose streams are fresh at t and which has flown up, calibrated.
-SafetyGate Flying(double t, const SafetyOptions& o = SafetyOptions{}) {
+SafetyOptions HalfSecond() {
+  SafetyOptions o;
+  o.watchdog_s = 0.5;
+  return o;
+}
+
+SafetyGate Flying(double t, const SafetyOptions& o = HalfSecond()) {
   SafetyGate g(o, Box10());
   g.Calibrated("");
   g.Navdata(t, kFlying, 80.0);
@@ -48,7 +54,7 @@ TEST(Calibration, PresentAndTheStreamsSize) {
 }
 
 TEST(SafetyGate, TakeoffNeedsCalibrationFreshStreamsAndBattery) {
-  SafetyGate g(SafetyOptions{}, Box10());
+  SafetyGate g(HalfSecond(), Box10());
   g.Navdata(0.0, kLanded, 80.0);
   g.Image(0.0);
   EXPECT_FALSE(g.Takeoff(0.0));
@@ -97,8 +103,7 @@ TEST(SafetyGate, LeavingTheFenceStopsAndLands) {
 }
 
 TEST(SafetyGate, WatchdogHoversThenLands) {
-  SafetyOptions o;  // 0.5 s, then 2 s of hover
-  SafetyGate g = Flying(0.0, o);
+  SafetyGate g = Flying(0.0, HalfSecond());  // 0.5 s, then 2 s of hover
   g.Navdata(0.6, kFlying, 80);  // navdata goes on, images stop at 0
   SafetyGate::Actions a = g.Tick(0.6);
   ASSERT_TRUE(a.command);

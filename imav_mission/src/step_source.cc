@@ -156,15 +156,28 @@ TimerSteps::TimerSteps(const ros::NodeHandle& nh, std::mutex* mutex, double rate
   // Runs as long as the source lives (see LockstepTicks' constructor); steps while running_.
   timer_ = nh_.createTimer(ros::Duration(1.0 / rate_hz_), [this](const ros::TimerEvent& e) {
     std::lock_guard<std::mutex> lock(*mutex_);
-    // One step per distinct time (sim time may stand still, or go back after a reset).
+    // One step per distinct time (sim time may stand still, or go back after a reset), and none
+    // right after a frame's step.
     if (!running_ || e.current_real == last_) return;
+    if (e.current_real > last_ && (e.current_real - last_).toSec() < 0.5 / rate_hz_) return;
     last_ = e.current_real;
     step_(e.current_real);
   });
 }
 
+void TimerSteps::FrameThrough(double /*stamp*/) {
+  // A frame through the pipeline: step on it at once (its estimate is the newest), at most twice a
+  // timer period; the timer goes on stepping when the frames stop.
+  if (!running_) return;
+  const ros::Time now = ros::Time::now();
+  if (now <= last_ || (now - last_).toSec() < 0.5 / rate_hz_) return;
+  last_ = now;
+  step_(now);
+}
+
 std::string TimerSteps::Describe() const {
-  return "its own timer at " + std::to_string(static_cast<int>(rate_hz_)) + " Hz of ROS time";
+  return "its inputs (each frame through the pipeline) and its own timer at " +
+         std::to_string(static_cast<int>(rate_hz_)) + " Hz of ROS time";
 }
 
 void TimerSteps::Start() {

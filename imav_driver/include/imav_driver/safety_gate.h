@@ -30,7 +30,8 @@
 namespace imav::driver {
 
 struct SafetyOptions {
-  double watchdog_s = 0.5;        // no image or navdata for this long: hold (hover)
+  double watchdog_s = 1.0;        // no image or navdata for this long: hold (hover); above the
+                                  // ardrone2 profile's video freezes (0.4 s seen in the SITL test)
   double hover_s = 2.0;           // hold this long; the streams still missing: land
   double battery_floor = 20.0;    // percent; below it in flight: land, on the ground: no take-off
   double manual_timeout_s = 0.5;  // a manual stream silent this long: hover

@@ -1,6 +1,8 @@
 // nodelet_stack: a nodelet manager that loads its own nodelets, listed in ~nodelets, in order:
 //   <node pkg="imav_common" type="nodelet_stack" name="imav_manager">
 //     <rosparam param="nodelets">[{name: detector, type: imav_detector/Detector}, ...]</rosparam>
+// An entry may remap the nodelet's topics, as <remap> does for `nodelet load`:
+//   {name: ekf, type: imav_ekf/Ekf, remap: {ardrone/navdata: adapter/navdata}}
 // Each nodelet reads its private parameters under /<name>/, as one loaded by `nodelet load` would.
 // Why not `nodelet load`: every loader is a process of its own, and with sim time each subscribes
 // to /clock, which the simulator publishes at the IMU's rate (in a `perf record` of one mission the
@@ -18,6 +20,7 @@ namespace {
 
 struct Entry {
   std::string name, type;
+  ros::M_string remap;  // from -> to, names relative to the manager's namespace
 };
 
 // The ~nodelets list, or false with `error` naming what is wrong.
@@ -35,7 +38,19 @@ bool ReadEntries(const ros::NodeHandle& pnh, std::vector<Entry>* entries, std::s
         item["type"].getType() != XmlRpc::XmlRpcValue::TypeString) {
       return *error = where + " must be {name: <string>, type: <pkg/Class>}", false;
     }
-    Entry e{static_cast<std::string>(item["name"]), static_cast<std::string>(item["type"])};
+    Entry e{static_cast<std::string>(item["name"]), static_cast<std::string>(item["type"]), {}};
+    if (item.hasMember("remap")) {
+      XmlRpc::XmlRpcValue& remap = item["remap"];
+      if (remap.getType() != XmlRpc::XmlRpcValue::TypeStruct) {
+        return *error = where + ".remap must be a map {from: to, ...}", false;
+      }
+      for (auto it = remap.begin(); it != remap.end(); ++it) {
+        if (it->second.getType() != XmlRpc::XmlRpcValue::TypeString) {
+          return *error = where + ".remap." + it->first + " must be a topic name", false;
+        }
+        e.remap[it->first] = static_cast<std::string>(it->second);
+      }
+    }
     std::string why;
     if (!ros::names::validate(e.name, why) || e.name.empty()) {
       return *error = where + ": '" + e.name + "' is not a valid ROS name" + (why.empty() ? "" : ": " + why), false;
@@ -68,11 +83,14 @@ int main(int argc, char** argv) {
   nodelet::Loader loader;  // with the manager's services; reads ~num_worker_threads
   for (const Entry& e : entries) {
     const std::string name = nh.resolveName(e.name);
-    if (!loader.load(name, e.type, ros::M_string(), std::vector<std::string>())) {
+    ros::M_string remap;
+    for (const auto& [from, to] : e.remap) remap[nh.resolveName(from, false)] = nh.resolveName(to, false);
+    if (!loader.load(name, e.type, remap, std::vector<std::string>())) {
       ROS_FATAL("nodelet_stack: could not load %s (%s); see the messages above", name.c_str(), e.type.c_str());
       return kLoadFailed;
     }
     ROS_INFO("nodelet_stack: loaded %s (%s)", name.c_str(), e.type.c_str());
+    for (const auto& [from, to] : remap) ROS_INFO("nodelet_stack:   %s remapped to %s", from.c_str(), to.c_str());
   }
   ros::spin();
   return 0;

@@ -1,8 +1,9 @@
 // What clocks the mission: when it takes a step, and at which time. One small interface, two kinds:
 //   LockstepTicks  the simulator's sim/tick, each answered on sim/ack once its period's data have
 //                  gone through the pipeline (docs/architecture.md, Lockstep): deterministic;
-//   TimerSteps     a timer of its own at a fixed rate of ROS time (wall time on a real drone, the
-//                  free-running simulator's clock otherwise), stepping on the newest inputs.
+//   TimerSteps     its inputs and a timer: a step as each frame comes through the pipeline, and
+//                  steps of a timer at a fixed rate of ROS time (wall time on a real drone, the
+//                  free-running simulator's clock otherwise) between them, on the newest inputs.
 // The same mission code flies either. Every method is called, and every step runs, with the
 // mission's mutex held (the sources' own callbacks take it).
 #pragma once
@@ -88,6 +89,7 @@ class TimerSteps : public StepSource {
   void Start() override;
   void Stop() override;
   void Finish() override { Stop(); }
+  void FrameThrough(double stamp) override;
   std::string Describe() const override;
 
  private:
