@@ -38,7 +38,7 @@ struct AdapterOptions {
 };
 
 struct StackNavdata {
-  uint8_t state = 0;             // imav_msgs/Navdata's code (the driver's numbering, 0..9)
+  uint8_t state = 0;             // the state code of imav_msgs/Navdata (the driver's numbering, 0..9)
   float battery_percent = 0;
   float rot_x_deg = 0, rot_y_deg = 0, rot_z_deg = 0;
   int32_t altd_mm = 0;
