@@ -17,6 +17,7 @@
   <arg name="mission_file" default="$(find imav_mission)/config/mission.yaml"/>
   <arg name="exit_when_done" default="false" doc="false: the stack (and its safety gate) stays up after the mission"/>
   <arg name="pnp_method" default="refined"/>
+  <arg name="altitude_from_altd" default="true" doc="the EKF's altitude from navdata altd (the driver has no sonar topic); false: none"/>
   <!-- Safety -->
   <arg name="watchdog_s" default="1.0" doc="no image or navdata for this long: hover"/>
   <arg name="hover_s" default="2.0" doc="then, still missing after this long: land"/>
@@ -51,7 +52,7 @@
     <param name="camera_mount_file" value="$(find imav_common)/config/front_camera_mount.yaml"/>
   </group>
   <group ns="adapter">
-    <param name="altitude_from_altd" value="true"/>
+    <param name="altitude_from_altd" value="$(arg altitude_from_altd)"/>
   </group>
   <group ns="safety">
     <param name="arena_file" value="$(arg arena_file)"/>

@@ -70,7 +70,17 @@ bool AdaptNavdata(const DriverNavdata& in, const AdapterOptions& options, StackN
   o.ax_g = in.ax_g;
   o.ay_g = in.ay_g;
   o.az_g = in.az_g;
-  const double altitude = in.altd_mm / 1000.0;
+  // altd is a vertical altitude; the stack's altimeter (sensor_msgs/Range) is the ultrasound's
+  // range along the body's down axis: h / (cos roll cos pitch).
+  constexpr double kRad = M_PI / 180.0;
+  const double cos_tilt = std::cos(in.rot_x_deg * kRad) * std::cos(in.rot_y_deg * kRad);
+  if (!(cos_tilt > 0.5)) {  // beyond 60 deg of tilt the ultrasound sees no floor
+    std::ostringstream s;
+    s << "navdata tilt (rotX " << in.rot_x_deg << ", rotY " << in.rot_y_deg << " deg) leaves no altitude";
+    *error = s.str();
+    return false;
+  }
+  const double altitude = in.altd_mm / 1000.0 / cos_tilt;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   o.altitude_m = altitude < options.min_altitude_m ? -kInf : altitude > options.max_altitude_m ? kInf : altitude;
   *out = o;

@@ -33,7 +33,10 @@ TEST(NavdataAdapter, KeepsTheDriversUnitsAndGivesTheAltitudeInMetres) {
   EXPECT_EQ(out.vx_mm_s, 250.0f);  // the EKF divides by 1000 itself
   EXPECT_EQ(out.vy_mm_s, -40.0f);
   EXPECT_EQ(out.altd_mm, 1234);
-  EXPECT_DOUBLE_EQ(out.altitude_m, 1.234);  // mm -> m, exactly
+  // mm -> m, and vertical -> along the body's down axis (roll 1.5, pitch -2 deg: 0.1 % longer).
+  const double cos_tilt = std::cos(1.5 * M_PI / 180.0) * std::cos(2.0 * M_PI / 180.0);
+  EXPECT_DOUBLE_EQ(out.altitude_m, 1.234 / cos_tilt);
+  EXPECT_NEAR(out.altitude_m, 1.2352, 1e-4);
   EXPECT_EQ(out.az_g, 1.0f);
 }
 
@@ -53,6 +56,7 @@ TEST(NavdataAdapter, AltitudeOutsideTheSonarsRangeIsInfiniteNeverNaN) {
   StackNavdata out;
   std::string error;
   DriverNavdata in = Hovering();
+  in.rot_x_deg = in.rot_y_deg = 0.0f;
   in.altd_mm = 0;  // on the ground: too near for the ultrasound
   ASSERT_TRUE(AdaptNavdata(in, options, &out, &error));
   EXPECT_TRUE(std::isinf(out.altitude_m) && out.altitude_m < 0);
@@ -62,6 +66,21 @@ TEST(NavdataAdapter, AltitudeOutsideTheSonarsRangeIsInfiniteNeverNaN) {
   in.altd_mm = 3001;
   ASSERT_TRUE(AdaptNavdata(in, options, &out, &error));
   EXPECT_TRUE(std::isinf(out.altitude_m) && out.altitude_m > 0);
+}
+
+TEST(NavdataAdapter, TiltLengthensTheRangeAndTooMuchOfItLeavesNone) {
+  DriverNavdata in = Hovering();
+  in.altd_mm = 1000;
+  in.rot_x_deg = 0.0f;
+  in.rot_y_deg = 12.0f;  // the indoor maximum tilt: the slant range is 2.2 % longer
+  StackNavdata out;
+  std::string error;
+  ASSERT_TRUE(AdaptNavdata(in, AdapterOptions{}, &out, &error)) << error;
+  EXPECT_NEAR(out.altitude_m, 1.0 / std::cos(12.0 * M_PI / 180.0), 1e-6);
+  EXPECT_NEAR(out.altitude_m, 1.0223, 1e-4);
+  in.rot_x_deg = 61.0f;  // cos < 0.5: the cone misses the floor
+  EXPECT_FALSE(AdaptNavdata(in, AdapterOptions{}, &out, &error));
+  EXPECT_NE(error.find("tilt"), std::string::npos) << error;
 }
 
 TEST(NavdataAdapter, RefusesBadInputWithAReasonAndLeavesTheOutputAlone) {

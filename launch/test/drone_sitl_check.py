@@ -5,7 +5,8 @@ Only this test reads the ground truth (ground_truth/state, sim/collision). It wa
 to end (mission/state "done"), then checks on the true trajectory that the drone crossed the façade
 and landed inside the landing zone without collision; that the stack's mission completed (its
 result says "no_ground_truth" when the machine completed, as the stack has none); that the safety
-gate let the flight through (no failsafe, take-off accepted: the calibration check passed); and that
+gate let the flight through (take-off accepted, so the calibration check passed; no failsafe; a
+watchdog hold over a video gap ends with the streams back); and that
 ardrone/reset was never sent.
 
 Private parameters: result_file, arena_file, timeout_s (wall seconds).
@@ -58,8 +59,14 @@ class DroneSitl(unittest.TestCase):
         self.assertTrue(truth, "no ground truth received")
         self.assertTrue(takeoffs, "ardrone/takeoff never reached the driver" + context)
         self.assertEqual(len(resets), 0, "ardrone/reset was sent")
-        self.assertFalse([s for s in safety if s.startswith(("failsafe", "hold", "manual"))],
+        # A video gap of the ardrone2 profile (frozen or undecodable frames, as the real link has)
+        # may hold the drone for a moment; it must end with the streams back, never in a failsafe.
+        self.assertFalse([s for s in safety if s.startswith(("failsafe", "manual"))],
                          "the safety gate intervened: %s" % safety)
+        holds = [i for i, s in enumerate(safety) if s.startswith("hold")]
+        for i in holds:
+            self.assertTrue(i + 1 < len(safety) and "streams back" in safety[i + 1],
+                            "a watchdog hold did not end with the streams back: %s" % safety)
         self.assertEqual(len(collisions), 0, "collisions: %s" % [c.with_ for c in collisions])
         crossed = any(x > facade_x + 0.5 for _, x, _, _ in truth)
         self.assertTrue(crossed, "the true trajectory never crossed the façade" + context)

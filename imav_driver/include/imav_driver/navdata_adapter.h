@@ -44,7 +44,9 @@ struct StackNavdata {
   int32_t altd_mm = 0;
   float vx_mm_s = 0, vy_mm_s = 0, vz_mm_s = 0;
   float ax_g = 0, ay_g = 0, az_g = 0;
-  double altitude_m = 0;         // altd in metres, or -inf / +inf outside the sensor's range
+  // The altimeter's range along the body's down axis (m): altd / (cos roll cos pitch), or -inf /
+  // +inf outside the sensor's range.
+  double altitude_m = 0;
 };
 
 // An empty string when `options` are usable, else what is wrong.
