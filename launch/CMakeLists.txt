@@ -28,8 +28,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/module_stall_detector.test)
   add_rostest(test/mission_ekf_recover.test)
   # Software in the loop: drone.launch (the real drone's stack) flies the free-running simulator
-  # in the driver's format; only the test reads ground truth (about 35-65 s).
+  # in the driver's format; only the test reads ground truth (about 40 s; the two failsafes 15-30 s).
   add_rostest(test/drone_sitl.test)
+  # Its safety gate on the same simulator: take-off outside the fence, navdata lost in flight.
+  add_rostest(test/drone_geofence.test)
+  add_rostest(test/drone_watchdog.test)
   # The default stack cannot be reached from another network namespace; the opened one can.
   catkin_run_tests_target("pytest" network_exposure "pytest-network_exposure.xml"
     COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/network_exposure --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-network_exposure.xml"

@@ -101,7 +101,7 @@ bool SafetyGate::Takeoff(double t) {
   else if (InFlight()) why << "already in the air";
   else if (battery_ < options_.battery_floor) why << "battery " << battery_ << " % below the floor " << options_.battery_floor << " %";
   if (why.str().empty()) return true;
-  reason_ = "take-off refused: " + why.str();
+  if (mode_ == SafetyMode::kAutonomous) reason_ = "take-off refused: " + why.str();
   return false;
 }
 
@@ -158,11 +158,7 @@ SafetyGate::Actions SafetyGate::Tick(double t) {
       a.land = true;
       last_land_ = t;
     }
-    if (!InFlight() && t - last_navdata_ <= options_.watchdog_s) {
-      mode_ = SafetyMode::kAutonomous;  // on the ground again: a new take-off may be checked
-      reason_ = "on the ground after failsafe: " + reason_;
-    }
-    return a;
+    return a;  // latched: only a new gate (the nodelet's ~reset) flies again
   }
   if (!InFlight()) {
     if (mode_ == SafetyMode::kHold) mode_ = SafetyMode::kAutonomous;

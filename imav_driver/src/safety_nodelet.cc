@@ -1,12 +1,14 @@
 // imav_driver/Safety: the SafetyGate (imav_driver/safety_gate.h) between the mission and the real
 // driver, on the wall clock (a steady timer: it runs whatever ROS time does).
 //   in:  autonomy/cmd_vel (Twist), autonomy/takeoff, autonomy/land (Empty): the mission's, remapped;
-//        cmd_vel_manual (Twist): the pilot's, takes over; safety/reset (Empty): a reset request;
+//        cmd_vel_manual (Twist): the pilot's, takes over; safety/reset_drone (Empty): a request
+//        for ardrone/reset;
 //        adapter/navdata (imav_msgs/Navdata), ardrone/image_raw + ardrone/camera_info (watchdog and
 //        the calibration check), ekf/odom (the geofence).
 //   out: cmd_vel, ardrone/takeoff, ardrone/land, ardrone/reset (the driver's); safety/state
 //        (std_msgs/String, latched: "mode: reason", on every change).
 //   ~release_manual (std_srvs/Trigger): hands control back to autonomy after a manual override.
+//   ~reset (the module's): a new gate, which clears a latched failsafe.
 // Parameters (private, read once): arena_file (required: the fence), rate (20 Hz), watchdog_s,
 // hover_s, battery_floor, manual_timeout_s, land_repeat_s, fence_margin (SafetyOptions' defaults).
 #include <geometry_msgs/Twist.h>
@@ -68,7 +70,8 @@ class SafetyNodelet : public Module {
     } catch (const std::exception& e) {
       return *error = e.what(), false;
     }
-    gate_ = std::make_unique<SafetyGate>(o, fence);
+    options_ = o;
+    fence_ = fence;
     NODELET_INFO("safety: fence [%.1f %.1f %.1f]-[%.1f %.1f %.1f] m, watchdog %.2f s then %.1f s hover, battery floor "
                  "%.0f %%, manual timeout %.2f s",
                  fence.min.x(), fence.min.y(), fence.min.z(), fence.max.x(), fence.max.y(), fence.max.z(), o.watchdog_s,
@@ -119,7 +122,14 @@ class SafetyNodelet : public Module {
     return true;
   }
 
-  bool Configure(std::string*) override { return true; }
+  // At load and on ~reset: a new gate (a latched failsafe is cleared), the streams heard anew.
+  bool Configure(std::string*) override {
+    gate_ = std::make_unique<SafetyGate>(options_, fence_);
+    have_info_ = checked_ = false;
+    image_w_ = image_h_ = 0;
+    last_state_.clear();
+    return true;
+  }
 
   void OnAutonomy(const geometry_msgs::TwistConstPtr& msg) {
     auto lock = Lock();
@@ -227,6 +237,8 @@ class SafetyNodelet : public Module {
 
   static constexpr const char* kDriverImage = "ardrone/image_raw";
   static constexpr const char* kDriverCameraInfo = "ardrone/camera_info";
+  SafetyOptions options_;
+  Geofence fence_;
   std::unique_ptr<SafetyGate> gate_;
   Calibration calibration_;
   bool have_info_ = false, checked_ = false;

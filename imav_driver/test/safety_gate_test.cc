@@ -98,8 +98,11 @@ TEST(SafetyGate, LeavingTheFenceStopsAndLands) {
   EXPECT_TRUE(g.Tick(1.0).land);
   EXPECT_EQ(g.mode(), SafetyMode::kFailsafe);  // back inside, still landing
   g.Navdata(1.1, kLanded, 80);
+  g.Image(1.1);
   g.Tick(1.1);
-  EXPECT_EQ(g.mode(), SafetyMode::kAutonomous);
+  EXPECT_EQ(g.mode(), SafetyMode::kFailsafe);  // on the ground: still latched
+  EXPECT_FALSE(g.Takeoff(1.1));                 // the mission's retry does not fly again
+  EXPECT_NE(g.reason().find("geofence"), std::string::npos);
 }
 
 TEST(SafetyGate, WatchdogHoversThenLands) {

@@ -29,7 +29,7 @@ class SafetyTest : public ::testing::Test {
     auto_cmd_ = nh_.advertise<geometry_msgs::Twist>("autonomy/cmd_vel", 10);
     auto_takeoff_ = nh_.advertise<std_msgs::Empty>("autonomy/takeoff", 1);
     manual_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel_manual", 10);
-    reset_request_ = nh_.advertise<std_msgs::Empty>("safety/reset", 1);
+    reset_request_ = nh_.advertise<std_msgs::Empty>("safety/reset_drone", 1);
     subs_.push_back(nh_.subscribe<geometry_msgs::Twist>("cmd_vel", 100, [this](const geometry_msgs::TwistConstPtr& m) {
       std::lock_guard<std::mutex> l(mutex_);
       last_cmd_ = *m;
@@ -110,13 +110,22 @@ class SafetyTest : public ::testing::Test {
     std_srvs::Trigger srv;
     return ros::service::call("/safety/release_manual", srv) && srv.response.success;
   }
-  // Lands the drone and waits until the gate is autonomous again.
+  // Lands the drone; the failsafe stays latched (no take-off) until the gate's ~reset.
   void Reground() {
     state_code_ = kLanded;
     battery_ = 80.0f;
     images_ = true;
     Odom(0.0);
+    ros::WallDuration(0.3).sleep();
+    const int takeoffs = takeoffs_;
+    auto_takeoff_.publish(std_msgs::Empty());
+    ros::WallDuration(0.3).sleep();
+    EXPECT_EQ(takeoffs_, takeoffs);
+    EXPECT_EQ(State().rfind("failsafe", 0), 0u) << State();
+    std_srvs::Trigger srv;
+    ASSERT_TRUE(ros::service::call("/safety/reset", srv) && srv.response.success) << srv.response.message;
     ASSERT_TRUE(WaitFor([&] { return State().rfind("autonomous", 0) == 0; }, 3.0)) << State();
+    ros::WallDuration(0.3).sleep();  // the calibration checked again on the next frames
   }
 
   ros::NodeHandle nh_;

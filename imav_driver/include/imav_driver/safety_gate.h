@@ -7,8 +7,9 @@
 //              forwarded and autonomy's commands are dropped until Release(); a manual stream that
 //              falls silent for manual_timeout_s leaves the drone hovering (zero command). Manual
 //              control overrides the failsafes below: a pilot who took over flies.
-//   failsafe   latched until the drone is on the ground: zero command and a land request (again
-//              every land_repeat_s while navdata says the drone is in the air). Reasons:
+//   failsafe   latched for good (a new gate, the nodelet's ~reset, flies again): zero command and a
+//              land request (again every land_repeat_s while navdata says the drone is in the
+//              air); no take-off. Reasons:
 //                geofence  the estimated position leaves the fence taken from the arena;
 //                battery   navdata's battery below battery_floor percent;
 //                watchdog  no image or no navdata for watchdog_s, and they have not come back

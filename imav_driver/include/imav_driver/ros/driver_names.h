@@ -9,6 +9,6 @@ constexpr const char* kAutonomyCmdVel = "autonomy/cmd_vel";    // geometry_msgs/
 constexpr const char* kAutonomyTakeoff = "autonomy/takeoff";   // std_msgs/Empty
 constexpr const char* kAutonomyLand = "autonomy/land";         // std_msgs/Empty
 constexpr const char* kManualCmdVel = "cmd_vel_manual";        // geometry_msgs/Twist: the pilot's
-constexpr const char* kResetRequest = "safety/reset";          // std_msgs/Empty: forwarded on the ground only
+constexpr const char* kResetRequest = "safety/reset_drone";    // std_msgs/Empty: forwarded on the ground only
 constexpr const char* kSafetyState = "safety/state";           // std_msgs/String, latched
 }  // namespace imav::driver::topics
