@@ -85,6 +85,7 @@ void SafetyGate::Image(double t) { last_image_ = t; }
 void SafetyGate::Calibrated(const std::string& check) { calibration_ = check; }
 
 void SafetyGate::Position(double /*t*/, const Eigen::Vector3d& p_world) {
+  have_position_ = true;
   outside_ = !fence_.Contains(p_world);
 }
 
@@ -98,6 +99,7 @@ bool SafetyGate::Takeoff(double t) {
   if (mode_ != SafetyMode::kAutonomous) why << "mode " << SafetyModeName(mode_) << " (" << reason_ << ")";
   else if (!calibration_.empty()) why << "camera calibration check failed: " << calibration_;
   else if (!Fresh(t)) why << "no fresh images and navdata";
+  else if (!have_position_) why << "no estimate yet (the EKF starts at rest on the ground)";
   else if (InFlight()) why << "already in the air";
   else if (battery_ < options_.battery_floor) why << "battery " << battery_ << " % below the floor " << options_.battery_floor << " %";
   if (why.str().empty()) return true;

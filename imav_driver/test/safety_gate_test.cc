@@ -60,6 +60,9 @@ TEST(SafetyGate, TakeoffNeedsCalibrationFreshStreamsAndBattery) {
   EXPECT_FALSE(g.Takeoff(0.0));
   EXPECT_NE(g.reason().find("calibration"), std::string::npos) << g.reason();
   g.Calibrated("");
+  EXPECT_FALSE(g.Takeoff(0.1));
+  EXPECT_NE(g.reason().find("no estimate"), std::string::npos) << g.reason();
+  g.Position(0.1, Eigen::Vector3d(0, 0, 0.05));
   EXPECT_TRUE(g.Takeoff(0.1));
   EXPECT_FALSE(g.Takeoff(1.0));  // 1 s without images or navdata
   g.Navdata(1.0, kLanded, 15.0);

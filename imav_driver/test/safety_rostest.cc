@@ -154,6 +154,12 @@ TEST_F(SafetyTest, EveryRuleOnTheWire) {
   EXPECT_NE(State().find("1280x720 images, the stream's are 640x360"), std::string::npos) << State();
   SetInfo(640, 360);
   ros::WallDuration(0.3).sleep();
+  auto_takeoff_.publish(std_msgs::Empty());  // no estimate yet
+  ros::WallDuration(0.3).sleep();
+  EXPECT_EQ(takeoffs_, 0);
+  EXPECT_NE(State().find("no estimate"), std::string::npos) << State();
+  Odom(0.0);
+  ros::WallDuration(0.2).sleep();
   auto_takeoff_.publish(std_msgs::Empty());
   ASSERT_TRUE(WaitFor([&] { return takeoffs_ == 1; }, 2.0));
 

@@ -15,8 +15,8 @@
 //                watchdog  no image or no navdata for watchdog_s, and they have not come back
 //                          after hover_s of hovering (meanwhile: zero command, "hold").
 //   autonomy   otherwise the mission's commands pass. Its take-off passes only on the ground with
-//              a checked calibration (CheckCalibration), fresh images and navdata, and enough
-//              battery; its land always passes.
+//              a checked calibration (CheckCalibration), fresh images and navdata, a position
+//              estimate (so the EKF starts at rest) and enough battery; its land always passes.
 //   reset      ardrone/reset (the driver's emergency toggle) is never sent while navdata says the
 //              drone may be in the air, nor without fresh navdata.
 #pragma once
@@ -109,7 +109,7 @@ class SafetyGate {
   double battery_ = 0.0;
   double last_navdata_ = -1e300, last_image_ = -1e300, last_manual_ = -1e300;
   double hold_since_ = 0.0, last_land_ = -1e300;
-  bool outside_ = false;
+  bool outside_ = false, have_position_ = false;
 };
 
 }  // namespace imav::driver
