@@ -21,6 +21,7 @@ catkin_package(
 add_library(imav_ekf src/attitude_init.cc src/filter.cc src/measurements.cc src/params.cc src/propagation.cc
   src/state.cc src/updates.cc)
 target_include_directories(imav_ekf PUBLIC include ${EIGEN3_INCLUDE_DIR})
+target_link_libraries(imav_ekf PUBLIC imav_common)
 imav_strict(imav_ekf)
 
 # Glue: message conversions and parameters, then the nodelet.
@@ -40,7 +41,7 @@ target_link_libraries(imav_ekf_benchmark imav_ekf benchmark::benchmark)
 imav_strict(imav_ekf_benchmark)
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(imav_ekf_test test/so3_test.cc test/models_test.cc test/history_test.cc test/lifecycle_test.cc
+  catkin_add_gtest(imav_ekf_test test/models_test.cc test/history_test.cc test/lifecycle_test.cc
     test/consistency_test.cc test/synthetic.cc)
   target_link_libraries(imav_ekf_test imav_ekf gtest_main)
   imav_strict(imav_ekf_test)

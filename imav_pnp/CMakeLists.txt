@@ -21,7 +21,7 @@ catkin_package(
 # The ROS-free core: every PnP method behind one interface, refinement, covariance.
 add_library(imav_pnp
   src/covariance.cc src/kabsch.cc src/pnp.cc src/polynomial.cc src/prepared_problem.cc
-  src/refine.cc src/so3.cc src/world_pose.cc
+  src/refine.cc src/world_pose.cc
   src/solvers/epnp.cc src/solvers/ippe.cc src/solvers/iterative.cc src/solvers/opencv_glue.cc
   src/solvers/refined.cc src/solvers/rpnp.cc src/solvers/sqpnp.cc)
 target_include_directories(imav_pnp PUBLIC include ${EIGEN3_INCLUDE_DIR} PRIVATE ${OpenCV_INCLUDE_DIRS})
@@ -69,7 +69,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   catkin_add_gtest(imav_pnp_test
     test/covariance_test.cc test/degenerate_test.cc test/epnp_coplanar_test.cc test/json_case_test.cc
-    test/noise_free_test.cc test/polynomial_test.cc test/refine_test.cc test/so3_test.cc
+    test/noise_free_test.cc test/polynomial_test.cc test/kabsch_test.cc test/refine_test.cc
     test/world_pose_test.cc)
   target_link_libraries(imav_pnp_test imav_pnp_synthetic imav_pnp_json gtest_main)
   imav_strict(imav_pnp_test)

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include "imav_common/so3.h"
 #include "imav_ekf/filter.h"
 #include "imav_ekf/propagation.h"
-#include "imav_ekf/so3.h"
 #include "imav_ekf/updates.h"
 
 namespace imav::ekf {

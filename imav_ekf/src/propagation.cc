@@ -1,6 +1,6 @@
 #include "imav_ekf/propagation.h"
 
-#include "imav_ekf/so3.h"
+#include "imav_common/so3.h"
 
 namespace imav::ekf {
 

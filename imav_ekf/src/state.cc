@@ -2,7 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "imav_ekf/so3.h"
+#include "imav_common/so3.h"
 
 namespace imav::ekf {
 

@@ -4,7 +4,7 @@
 
 #include <Eigen/Cholesky>
 
-#include "imav_ekf/so3.h"
+#include "imav_common/so3.h"
 
 namespace imav::ekf {
 namespace {

@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "imav_common/names.h"
+#include "imav_common/so3.h"
 #include "imav_ekf/ros/conversions.h"
-#include "imav_ekf/so3.h"
 
 namespace imav::ekf {
 namespace {

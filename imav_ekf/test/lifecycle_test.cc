@@ -5,9 +5,9 @@
 #include <limits>
 #include <random>
 
+#include "imav_common/so3.h"
 #include "imav_ekf/attitude_init.h"
 #include "imav_ekf/filter.h"
-#include "imav_ekf/so3.h"
 #include "synthetic.h"
 
 namespace imav::ekf {

@@ -1,8 +1,8 @@
 // Measurement models and the prediction against finite differences and the analytic trajectory.
 #include <gtest/gtest.h>
 
+#include "imav_common/so3.h"
 #include "imav_ekf/propagation.h"
-#include "imav_ekf/so3.h"
 #include "imav_ekf/updates.h"
 #include "synthetic.h"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "imav_ekf/so3.h"
+#include "imav_common/so3.h"
 
 namespace imav::ekf::test {
 namespace {

@@ -21,8 +21,8 @@
 
 #include "accuracy_stats.h"
 #include "imav_common/config_paths.h"
+#include "imav_common/so3.h"
 #include "imav_pnp/covariance.h"
-#include "imav_pnp/so3.h"
 
 namespace imav::pnp {
 namespace {

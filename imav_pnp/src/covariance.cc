@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "imav_common/so3.h"
 #include "imav_pnp/projection.h"
 #include "imav_pnp/refine.h"
-#include "imav_pnp/so3.h"
 
 namespace imav::pnp {
 namespace {

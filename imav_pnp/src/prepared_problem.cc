@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "imav_common/camera_model.h"
-#include "imav_pnp/so3.h"
+#include "imav_common/so3.h"
 
 namespace imav::pnp {
 namespace {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "imav_common/so3.h"
 #include "imav_pnp/projection.h"
-#include "imav_pnp/so3.h"
 
 namespace imav::pnp {
 namespace {

@@ -3,8 +3,8 @@
 #include <Eigen/Geometry>
 #include <stdexcept>
 
+#include "imav_common/so3.h"
 #include "imav_pnp/projection.h"
-#include "imav_pnp/so3.h"
 
 namespace imav::pnp {
 namespace {

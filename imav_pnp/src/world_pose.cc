@@ -1,6 +1,6 @@
 #include "imav_pnp/world_pose.h"
 
-#include "imav_pnp/so3.h"
+#include "imav_common/so3.h"
 
 namespace imav::pnp {
 

@@ -10,8 +10,8 @@
 #include <Eigen/Cholesky>
 
 #include "imav_common/config_paths.h"
+#include "imav_common/so3.h"
 #include "imav_pnp/covariance.h"
-#include "imav_pnp/so3.h"
 #include "imav_pnp/synthetic.h"
 
 namespace imav::pnp {

@@ -8,8 +8,8 @@
 
 #include <algorithm>
 
+#include "imav_common/so3.h"
 #include "imav_pnp/pnp.h"
-#include "imav_pnp/so3.h"
 #include "imav_pnp/synthetic.h"
 
 namespace imav::pnp {

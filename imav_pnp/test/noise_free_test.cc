@@ -4,8 +4,8 @@
 // the camera's distance to the points.
 #include <gtest/gtest.h>
 
+#include "imav_common/so3.h"
 #include "imav_pnp/pnp.h"
-#include "imav_pnp/so3.h"
 #include "imav_pnp/synthetic.h"
 
 namespace imav::pnp {

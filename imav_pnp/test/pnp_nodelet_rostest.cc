@@ -16,8 +16,8 @@
 #include "imav_common/arena.h"
 #include "imav_common/camera_model.h"
 #include "imav_common/names.h"
+#include "imav_common/so3.h"
 #include "imav_pnp/pnp.h"
-#include "imav_pnp/so3.h"
 
 namespace imav::pnp {
 namespace {

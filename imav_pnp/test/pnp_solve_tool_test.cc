@@ -7,8 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "imav_common/so3.h"
 #include "imav_pnp/pnp.h"
-#include "imav_pnp/so3.h"
 #include "imav_pnp/synthetic.h"
 
 namespace imav::pnp {

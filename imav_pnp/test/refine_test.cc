@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "imav_pnp/so3.h"
+#include "imav_common/so3.h"
 #include "imav_pnp/synthetic.h"
 
 namespace imav::pnp {

@@ -25,8 +25,8 @@ catkin_package(
 )
 include(cmake/imav_common-extras.cmake.in)
 
-# The ROS-free core: arena and camera models, the process monitor's judgement.
-add_library(imav_common src/arena.cc src/camera_model.cc src/process_monitor.cc)
+# The ROS-free core: arena and camera models, SO(3), the process monitor's judgement.
+add_library(imav_common src/arena.cc src/camera_model.cc src/process_monitor.cc src/so3.cc)
 target_include_directories(imav_common PUBLIC include ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}
   ${EIGEN3_INCLUDE_DIR})
 target_link_libraries(imav_common PUBLIC yaml-cpp)
@@ -53,7 +53,8 @@ imav_strict(nodelet_stack)
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  catkin_add_gtest(imav_common_test test/arena_test.cc test/camera_model_test.cc test/process_monitor_test.cc)
+  catkin_add_gtest(imav_common_test test/arena_test.cc test/camera_model_test.cc test/process_monitor_test.cc
+    test/so3_test.cc)
   target_link_libraries(imav_common_test imav_common gtest_main)
   imav_strict(imav_common_test)
 

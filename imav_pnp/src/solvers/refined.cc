@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "imav_common/so3.h"
 #include "imav_pnp/refine.h"
-#include "imav_pnp/so3.h"
 #include "imav_pnp/solvers/rpnp.h"
 
 namespace imav::pnp {
