@@ -72,9 +72,10 @@ Matrix6d CramerRaoBound(const Eigen::Matrix3d& K, const std::array<double, 5>& d
   problem.K = K;
   problem.dist = dist;
   problem.object_points = object_points;
+  const CameraModel camera = LensOf(K, dist);
   for (const auto& X : object_points) {
     Eigen::Vector2d px = Eigen::Vector2d::Zero();
-    if (!ProjectPoint(K, dist, R * X + t, &px)) return Matrix6d::Constant(std::nan(""));
+    if (!camera.ProjectWithJacobian(R * X + t, &px)) return Matrix6d::Constant(std::nan(""));
     problem.image_points.push_back(px);  // noise-free: the bound is taken at the true pose
   }
   problem.sigma_px.assign(object_points.size(), sigma_px);

@@ -7,7 +7,6 @@
 
 #include "imav_pnp/covariance.h"
 #include "imav_pnp/prepared_problem.h"
-#include "imav_pnp/projection.h"
 #include "imav_pnp/refine.h"
 #include "imav_pnp/solvers/epnp.h"
 #include "imav_pnp/solvers/ippe.h"
@@ -56,7 +55,7 @@ double ReprojectionRms(const PreparedProblem& p, const Pose& local) {
   double sum = 0.0;
   for (int j = 0; j < p.n; ++j) {
     Eigen::Vector2d px;
-    if (!ProjectPoint(p.K, p.dist, local.R * p.object_local.col(j) + local.t, &px)) {
+    if (!p.camera.ProjectWithJacobian(local.R * p.object_local.col(j) + local.t, &px)) {
       return std::numeric_limits<double>::infinity();
     }
     sum += (px - p.image_px.col(j)).squaredNorm();

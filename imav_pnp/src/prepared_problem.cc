@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "imav_common/camera_model.h"
 #include "imav_common/so3.h"
+#include "imav_pnp/projection.h"
 
 namespace imav::pnp {
 namespace {
@@ -122,8 +122,7 @@ std::string Prepare(const PnpProblem& problem, double coplanar_tolerance, Prepar
   p.coplanar = p.out_of_plane < coplanar_tolerance;
 
   p.n = n;
-  p.K = problem.K;
-  p.dist = problem.dist;
+  p.camera = LensOf(problem.K, problem.dist);
   p.has_sigma = !problem.sigma_px.empty();
   p.object_local.resize(3, n);
   p.image_px.resize(2, n);
@@ -131,9 +130,7 @@ std::string Prepare(const PnpProblem& problem, double coplanar_tolerance, Prepar
   p.normalised.resize(2, n);
   p.bearings.resize(3, n);
   p.weight.resize(n);
-  CameraModel camera;
-  camera.K = problem.K;
-  camera.D = problem.dist;
+  const CameraModel& camera = p.camera;
   for (int j = 0; j < n; ++j) {
     p.object_local.col(j) = axes.transpose() * (problem.object_points[j] - centroid);
     p.image_px.col(j) = problem.image_points[j];

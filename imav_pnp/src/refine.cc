@@ -6,7 +6,6 @@
 #include <limits>
 
 #include "imav_common/so3.h"
-#include "imav_pnp/projection.h"
 
 namespace imav::pnp {
 namespace {
@@ -33,7 +32,7 @@ double PoseCost(const PreparedProblem& p, const Pose& local, double min_depth) {
   for (int j = 0; j < p.n; ++j) {
     const Eigen::Vector3d x = local.R * p.object_local.col(j) + local.t;
     Eigen::Vector2d px;
-    if (!(x.z() >= min_depth) || !ProjectPoint(p.K, p.dist, x, &px)) return std::numeric_limits<double>::infinity();
+    if (!(x.z() >= min_depth) || !p.camera.ProjectWithJacobian(x, &px)) return std::numeric_limits<double>::infinity();
     cost += p.weight(j) * (px - p.image_px.col(j)).squaredNorm();
   }
   if (p.prior) {
@@ -54,7 +53,7 @@ bool NormalEquations(const PreparedProblem& p, const Pose& local, double min_dep
     const Eigen::Vector3d x = Rx + local.t;
     Eigen::Vector2d px;
     Eigen::Matrix<double, 2, 3> Jp;
-    if (!(x.z() >= min_depth) || !ProjectPoint(p.K, p.dist, x, &px, &Jp)) return false;
+    if (!(x.z() >= min_depth) || !p.camera.ProjectWithJacobian(x, &px, &Jp)) return false;
     Eigen::Matrix<double, 2, 6> J;
     J.leftCols<3>() = -Jp * Hat(Rx);  // d x / d w = -[R X]x for R <- Exp(w) R
     J.rightCols<3>() = Jp;

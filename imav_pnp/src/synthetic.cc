@@ -36,9 +36,10 @@ Eigen::Matrix3d RandomRotation(std::mt19937_64& rng) {
 bool MakeImagePoints(SyntheticCase* c, double sigma_px, std::mt19937_64& rng) {
   std::normal_distribution<double> noise(0.0, 1.0);
   c->problem.image_points.clear();
+  const CameraModel camera = LensOf(c->problem.K, c->problem.dist);
   for (const auto& X : c->problem.object_points) {
     Eigen::Vector2d px;
-    if (!ProjectPoint(c->problem.K, c->problem.dist, c->R * X + c->t, &px)) return false;
+    if (!camera.ProjectWithJacobian(c->R * X + c->t, &px)) return false;
     const double nx = noise(rng), ny = noise(rng);
     c->problem.image_points.push_back(px + sigma_px * Eigen::Vector2d(nx, ny));
   }

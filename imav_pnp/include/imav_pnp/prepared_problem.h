@@ -7,10 +7,10 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
 #include <optional>
 #include <string>
 
+#include "imav_common/camera_model.h"
 #include "imav_pnp/pnp.h"
 
 namespace imav::pnp {
@@ -23,8 +23,7 @@ struct Pose {
 
 struct PreparedProblem {
   int n = 0;
-  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
-  std::array<double, 5> dist{};
+  CameraModel camera;  // the problem's K and plumb_bob (projection.h)
   Eigen::Matrix3Xd object_local;  // local frame: X_obj = local_R X_local + local_origin
   Eigen::Matrix3d local_R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d local_origin = Eigen::Vector3d::Zero();

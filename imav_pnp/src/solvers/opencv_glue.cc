@@ -14,7 +14,7 @@ int SolveWithOpenCv(const PreparedProblem& p, cv::SolvePnPMethod flag, std::vect
     image[j] = {p.ideal_px(0, j), p.ideal_px(1, j)};
   }
   cv::Mat K;
-  cv::eigen2cv(p.K, K);
+  cv::eigen2cv(p.camera.K, K);
   std::vector<cv::Mat> rvecs, tvecs;
   try {
     cv::solvePnPGeneric(object, image, K, cv::noArray(), rvecs, tvecs, false, flag);

@@ -64,18 +64,23 @@ Eigen::Vector2d CameraModel::Distort(const Eigen::Vector2d& n) const {
           y * radial + D[2] * (r2 + 2.0 * y * y) + 2.0 * D[3] * x * y};
 }
 
+Eigen::Matrix2d CameraModel::DistortJacobian(const Eigen::Vector2d& n) const {
+  const double x = n.x(), y = n.y();
+  const double r2 = x * x + y * y;
+  const double radial = 1.0 + r2 * (D[0] + r2 * (D[1] + r2 * D[4]));
+  const double dradial = D[0] + r2 * (2.0 * D[1] + 3.0 * r2 * D[4]);  // d radial / d r2
+  Eigen::Matrix2d J;
+  J(0, 0) = radial + 2.0 * x * x * dradial + 2.0 * D[2] * y + 6.0 * D[3] * x;
+  J(0, 1) = 2.0 * x * y * dradial + 2.0 * D[2] * x + 2.0 * D[3] * y;
+  J(1, 0) = J(0, 1);
+  J(1, 1) = radial + 2.0 * y * y * dradial + 6.0 * D[2] * y + 2.0 * D[3] * x;
+  return J;
+}
+
 bool CameraModel::Undistort(const Eigen::Vector2d& distorted, Eigen::Vector2d* undistorted) const {
   Eigen::Vector2d n = distorted;  // the distortion is mild near the centre: start from the input
   for (int it = 0; it < 50; ++it) {
-    const double x = n.x(), y = n.y();
-    const double r2 = x * x + y * y;
-    const double radial = 1.0 + r2 * (D[0] + r2 * (D[1] + r2 * D[4]));
-    const double dradial = D[0] + r2 * (2.0 * D[1] + 3.0 * r2 * D[4]);  // d radial / d r2
-    Eigen::Matrix2d J;
-    J(0, 0) = radial + 2.0 * x * x * dradial + 2.0 * D[2] * y + 6.0 * D[3] * x;
-    J(0, 1) = 2.0 * x * y * dradial + 2.0 * D[2] * x + 2.0 * D[3] * y;
-    J(1, 0) = 2.0 * x * y * dradial + 2.0 * D[2] * x + 2.0 * D[3] * y;
-    J(1, 1) = radial + 2.0 * y * y * dradial + 6.0 * D[2] * y + 2.0 * D[3] * x;
+    const Eigen::Matrix2d J = DistortJacobian(n);
     const Eigen::Vector2d residual = Distort(n) - distorted;
     if (std::abs(J.determinant()) < 1e-12) return false;
     const Eigen::Vector2d step = J.lu().solve(residual);
@@ -100,6 +105,22 @@ Eigen::Vector2d CameraModel::PixelToNormalised(const Eigen::Vector2d& px) const 
 bool CameraModel::Project(const Eigen::Vector3d& p, Eigen::Vector2d* px) const {
   if (!(p.z() > 0.0) || !p.allFinite()) return false;
   *px = NormalisedToPixel(Distort(p.head<2>() / p.z()));
+  return true;
+}
+
+bool CameraModel::ProjectWithJacobian(const Eigen::Vector3d& p, Eigen::Vector2d* px,
+                                      Eigen::Matrix<double, 2, 3>* J) const {
+  if (!(p.z() > 0.0) || !p.allFinite()) return false;
+  const double iz = 1.0 / p.z();
+  const Eigen::Vector2d n(p.x() * iz, p.y() * iz);
+  *px = NormalisedToPixel(Distort(n));
+  if (J) {
+    Eigen::Matrix2d Kp;  // d pixel / d distorted
+    Kp << K(0, 0), K(0, 1), 0.0, K(1, 1);
+    Eigen::Matrix<double, 2, 3> Jn;  // d n / d p
+    Jn << iz, 0.0, -n.x() * iz, 0.0, iz, -n.y() * iz;
+    *J = Kp * DistortJacobian(n) * Jn;
+  }
   return true;
 }
 

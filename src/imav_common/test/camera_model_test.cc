@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "imav_common/camera_model.h"
@@ -44,6 +45,56 @@ TEST(CameraModel, DistortionRoundTripsToAMicroPixel) {
     ASSERT_TRUE(cam.UndistortPixel(raw, &ideal)) << raw.transpose();
     EXPECT_LT((cam.DistortPixel(ideal) - raw).norm(), 1e-6) << raw.transpose();
   }
+}
+
+TEST(CameraModel, DistortJacobianMatchesFiniteDifferences) {
+  // Central differences, step 1e-6 on normalised coordinates of size <= 0.7 (the image's corners):
+  // truncation ~h^2 |d3 Distort| ~ 1e-11, rounding ~eps / h ~ 2e-10.
+  const CameraModel cam = LoadCameraInfoYaml(DefaultCameraInfoPath());
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-0.6, 0.6), v(-0.35, 0.35);
+  const double h = 1e-6;
+  for (int i = 0; i < 500; ++i) {
+    const Eigen::Vector2d n(u(rng), v(rng));
+    Eigen::Matrix2d numeric;
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Vector2d d = h * Eigen::Vector2d::Unit(k);
+      numeric.col(k) = (cam.Distort(n + d) - cam.Distort(n - d)) / (2.0 * h);
+    }
+    EXPECT_LT((numeric - cam.DistortJacobian(n)).cwiseAbs().maxCoeff(), 1e-9) << n.transpose();
+  }
+}
+
+TEST(CameraModel, ProjectWithJacobianIsProjectAndItsDerivative) {
+  // Points 1 to 10 m ahead inside the field of view. The pixel differs from Project's by the
+  // rounding of x * (1 / z) against x / z: an ulp of n, times f ~ 560 px, ~1e-13 px. The
+  // Jacobian (entries f / z <= 560 px/m) against central differences with step 1e-6 m: rounding
+  // ~eps |px| / h ~ 1.5e-7 px/m dominates.
+  const CameraModel cam = LoadCameraInfoYaml(DefaultCameraInfoPath());
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> depth(1.0, 10.0), u(-0.5, 0.5), v(-0.3, 0.3);
+  const double h = 1e-6;
+  for (int i = 0; i < 500; ++i) {
+    const double z = depth(rng);
+    const Eigen::Vector3d p(u(rng) * z, v(rng) * z, z);
+    Eigen::Vector2d px, px_plain;
+    Eigen::Matrix<double, 2, 3> J;
+    ASSERT_TRUE(cam.ProjectWithJacobian(p, &px, &J));
+    ASSERT_TRUE(cam.Project(p, &px_plain));
+    EXPECT_LT((px - px_plain).norm(), 1e-12);
+    Eigen::Matrix<double, 2, 3> numeric;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d d = h * Eigen::Vector3d::Unit(k);
+      Eigen::Vector2d plus, minus;
+      ASSERT_TRUE(cam.ProjectWithJacobian(p + d, &plus));
+      ASSERT_TRUE(cam.ProjectWithJacobian(p - d, &minus));
+      numeric.col(k) = (plus - minus) / (2.0 * h);
+    }
+    EXPECT_LT((numeric - J).cwiseAbs().maxCoeff(), 1e-6) << p.transpose();
+  }
+  Eigen::Vector2d px;
+  EXPECT_FALSE(cam.ProjectWithJacobian({0.0, 0.0, 0.0}, &px));
+  EXPECT_FALSE(cam.ProjectWithJacobian({0.0, 0.0, std::nan("")}, &px));
 }
 
 TEST(CameraModel, RefusesBadCalibration) {

@@ -27,6 +27,8 @@ struct CameraModel {
 
   // Lens distortion on normalised coordinates (the plumb_bob model).
   Eigen::Vector2d Distort(const Eigen::Vector2d& undistorted) const;
+  // d Distort / d undistorted (2x2) at the given point.
+  Eigen::Matrix2d DistortJacobian(const Eigen::Vector2d& undistorted) const;
   // Its inverse by Newton's method; accurate to ~1e-12 inside the image. False if it did not
   // converge (far outside the field of view, where the polynomial folds back).
   bool Undistort(const Eigen::Vector2d& distorted, Eigen::Vector2d* undistorted) const;
@@ -36,6 +38,10 @@ struct CameraModel {
 
   // A point in the optical frame to a (distorted) pixel. False when it is behind the camera.
   bool Project(const Eigen::Vector3d& p_optical, Eigen::Vector2d* px) const;
+  // The same with, if J is given, d pixel / d p_optical (2x3). The pixel is Project's but for
+  // rounding (x / z is taken as x * (1 / z), which the Jacobian needs anyway).
+  bool ProjectWithJacobian(const Eigen::Vector3d& p_optical, Eigen::Vector2d* px,
+                           Eigen::Matrix<double, 2, 3>* J = nullptr) const;
   // A raw pixel to the pixel it would be without distortion, with the same K.
   bool UndistortPixel(const Eigen::Vector2d& raw_px, Eigen::Vector2d* ideal_px) const;
   Eigen::Vector2d DistortPixel(const Eigen::Vector2d& ideal_px) const;
