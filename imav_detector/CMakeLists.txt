@@ -32,8 +32,7 @@ target_link_libraries(detect_landmarks imav_detector)
 imav_strict(detect_landmarks)
 
 # Glue: message conversions and the nodelet.
-add_library(imav_detector_nodelets src/camera_info_conversion.cc src/landmark_msg_conversion.cc
-  src/detector_nodelet.cc)
+add_library(imav_detector_nodelets src/camera_info_conversion.cc src/detector_nodelet.cc)
 target_include_directories(imav_detector_nodelets PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(imav_detector_nodelets imav_detector ${catkin_LIBRARIES})
 add_dependencies(imav_detector_nodelets ${catkin_EXPORTED_TARGETS})

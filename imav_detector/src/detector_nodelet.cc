@@ -26,12 +26,12 @@
 #include <sstream>
 
 #include "imav_common/names.h"
+#include "imav_common/ros/landmark_conversion.h"
 #include "imav_common/ros/module.h"
 #include "imav_detector/camera_info_conversion.h"
 #include "imav_detector/debug_drawing.h"
 #include "imav_detector/image_conversion.h"
 #include "imav_detector/landmark_detector.h"
-#include "imav_detector/landmark_msg_conversion.h"
 
 namespace imav::detector {
 
@@ -193,7 +193,10 @@ class DetectorNodelet : public Module {
       Rejected(msg->header.stamp, "bad_image", error);
     }
     const bool ok = error.empty();
-    for (const FrameDetection& d : detections_) out->landmarks.push_back(ToLandmarkMsg(d));
+    for (const FrameDetection& d : detections_) {
+      out->landmarks.push_back(
+          ToLandmarkMsg(d.id, d.score, d.corners_raw, d.corners_undistorted, d.sigma_px, d.corner_valid));
+    }
     out->processing_time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     landmarks_pub_.publish(out);
     Produced(msg->header.stamp);

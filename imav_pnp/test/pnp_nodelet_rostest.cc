@@ -16,6 +16,7 @@
 #include "imav_common/arena.h"
 #include "imav_common/camera_model.h"
 #include "imav_common/names.h"
+#include "imav_common/ros/landmark_conversion.h"
 #include "imav_common/so3.h"
 #include "imav_pnp/pnp.h"
 
@@ -91,21 +92,12 @@ class PnpNodeletTest : public ::testing::Test {
     d.image_height = camera_.height;
     const Eigen::Isometry3d optical_in_world = world_to_base_ * mount_.BaseToOptical();
     for (const Landmark* l : arena_.Landmarks()) {
-      imav_msgs::Landmark m;
-      m.id = l->id;
-      m.score = 1.0;
+      std::array<Eigen::Vector2d, 4> raw, ideal;
       for (int k = 0; k < 4; ++k) {
-        Eigen::Vector2d raw, ideal;
-        EXPECT_TRUE(camera_.Project(optical_in_world.inverse() * l->outer_corners[k], &raw));
-        EXPECT_TRUE(camera_.UndistortPixel(raw, &ideal));
-        m.corner_valid[k] = true;
-        m.corners_raw[2 * k] = raw.x();
-        m.corners_raw[2 * k + 1] = raw.y();
-        m.corners_undistorted[2 * k] = ideal.x();
-        m.corners_undistorted[2 * k + 1] = ideal.y();
-        m.sigma_px[k] = 0.5;
+        EXPECT_TRUE(camera_.Project(optical_in_world.inverse() * l->outer_corners[k], &raw[k]));
+        EXPECT_TRUE(camera_.UndistortPixel(raw[k], &ideal[k]));
       }
-      d.landmarks.push_back(m);
+      d.landmarks.push_back(ToLandmarkMsg(l->id, 1.0, raw, ideal, {0.5, 0.5, 0.5, 0.5}, {true, true, true, true}));
     }
     return d;
   }

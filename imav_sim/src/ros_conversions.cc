@@ -5,6 +5,7 @@
 #include <boost/make_shared.hpp>
 
 #include "imav_common/names.h"
+#include "imav_common/ros/landmark_conversion.h"
 #include "imav_common/tf_conversions.h"
 
 namespace imav::sim {
@@ -163,18 +164,8 @@ imav_msgs::LandmarkDetectionsPtr ToCornersMsg(const CameraFrame& frame, const Ca
   m->image_width = camera.width;
   m->image_height = camera.height;
   for (const LandmarkTruth& t : frame.corners) {
-    imav_msgs::Landmark lm;
-    lm.id = t.id;
-    lm.score = 1.0;
-    for (int i = 0; i < 4; ++i) {
-      lm.corner_valid[i] = t.valid[i];
-      lm.corners_raw[2 * i] = t.raw[i].x();
-      lm.corners_raw[2 * i + 1] = t.raw[i].y();
-      lm.corners_undistorted[2 * i] = t.undistorted[i].x();
-      lm.corners_undistorted[2 * i + 1] = t.undistorted[i].y();
-      lm.sigma_px[i] = 0.0;  // exact by construction
-    }
-    m->landmarks.push_back(lm);
+    // Score 1 and sigma 0: exact by construction.
+    m->landmarks.push_back(ToLandmarkMsg(t.id, 1.0, t.raw, t.undistorted, {0.0, 0.0, 0.0, 0.0}, t.valid));
   }
   return m;
 }

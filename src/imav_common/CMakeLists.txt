@@ -33,7 +33,7 @@ target_link_libraries(imav_common PUBLIC yaml-cpp)
 imav_strict(imav_common)
 
 # Glue shared by the stack's nodelets: message conversions, the module base.
-add_library(imav_common_ros src/tf_conversions.cc src/arena_markers.cc src/module.cc)
+add_library(imav_common_ros src/tf_conversions.cc src/arena_markers.cc src/landmark_conversion.cc src/module.cc)
 target_include_directories(imav_common_ros PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(imav_common_ros PUBLIC imav_common ${catkin_LIBRARIES})
 add_dependencies(imav_common_ros ${catkin_EXPORTED_TARGETS})
@@ -58,7 +58,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(imav_common_test imav_common gtest_main)
   imav_strict(imav_common_test)
 
-  catkin_add_gtest(imav_common_ros_test test/tf_conversions_test.cc)
+  catkin_add_gtest(imav_common_ros_test test/tf_conversions_test.cc test/landmark_conversion_test.cc)
   target_link_libraries(imav_common_ros_test imav_common_ros gtest_main)
   imav_strict(imav_common_ros_test)
 
