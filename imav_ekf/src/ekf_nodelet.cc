@@ -9,7 +9,8 @@
 //      ekf/status (imav_msgs/FilterStatus) after EVERY pnp/frame with last_frame_stamp = its stamp
 //      (the lockstep contract) and on every state change; ekf/innovations per update.
 // Parameters: ~pnp_method, ~publish_tf (read once), ~auto_recover and the filter's (params_ros.h),
-// reread on reset; all logged.
+// reread on reset, through imav::ParamReader: all logged, a wrong type fails the module naming the
+// parameter, unknown ones are warned about.
 // A module (imav_common/ros/module.h). When the filter goes LOST the module FAILS (reported on
 // modules/errors) and keeps publishing ekf/status for every frame, but fuses no pose until ~recover
 // (RECOVERING): the next valid pose then re-initialises it, and the module runs again. With
@@ -44,10 +45,13 @@ namespace imav::ekf {
 class EkfNodelet : public Module {
   bool Setup(std::string* error) override {
     ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    pnh.param<std::string>("pnp_method", pnp_method_, "refined");
-    pnh.param("publish_tf", publish_tf_, true);
-    NODELET_INFO("pnp_method = %s, publish_tf = %s", pnp_method_.c_str(), publish_tf_ ? "true" : "false");
+    ParamReader params(getPrivateNodeHandle(), BaseParameters());
+    pnp_method_ = "refined";
+    params.Get("pnp_method", &pnp_method_);
+    params.Get("publish_tf", &publish_tf_);
+    setup_parameters_ = params.Read();  // Configure reads the rest and judges the unread ones
+    NODELET_INFO("%s set-up parameters: %s", getName().c_str(), params.Summary().c_str());
+    if (!(*error = params.error()).empty()) return false;
     if (pnp_method_.empty()) return *error = "~pnp_method is empty", false;
     innovation_pub_ = nh.advertise<imav_msgs::FilterInnovation>(topics::kEkfInnovations, 100);
     if (publish_tf_) {
@@ -70,16 +74,18 @@ class EkfNodelet : public Module {
   }
 
   bool Configure(std::string* error) override {
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    ParamReader reader(getPrivateNodeHandle(), setup_parameters_);
     FilterParams params;
-    std::vector<std::string> resolved;
-    *error = ReadFilterParams(pnh, &params, &resolved);
-    pnh.param("auto_recover", auto_recover_, false);
-    pnh.param("test_pose_jump_at", jump_at_, -1.0);
-    pnh.param("test_pose_jump_frames", jump_frames_, 20);
-    pnh.param("test_pose_jump_m", jump_m_, 3.0);
-    for (const std::string& line : resolved) NODELET_INFO("%s", line.c_str());
-    NODELET_INFO("auto_recover = %s", auto_recover_ ? "true" : "false");
+    const std::string invalid = ReadFilterParams(&reader, &params);
+    auto_recover_ = false;
+    jump_at_ = -1.0;
+    jump_frames_ = 20;
+    jump_m_ = 3.0;
+    reader.Get("auto_recover", &auto_recover_);
+    reader.Get("test_pose_jump_at", &jump_at_);
+    reader.Get("test_pose_jump_frames", &jump_frames_);
+    reader.Get("test_pose_jump_m", &jump_m_);
+    *error = reader.Finish(getName()) + invalid;
     if (!error->empty()) return false;
     if (jump_at_ >= 0.0) {
       NODELET_WARN("TEST FAULT: %d poses from t = %.3f s shifted by %.2f m", jump_frames_, jump_at_, jump_m_);
@@ -248,6 +254,7 @@ class EkfNodelet : public Module {
   double Now(double fallback) const { return last_imu_t_ > 0.0 ? last_imu_t_ : fallback; }
 
   std::unique_ptr<Ekf> ekf_;
+  std::vector<std::string> setup_parameters_;
   std::string pnp_method_;
   bool publish_tf_ = true;
   bool auto_recover_ = false;

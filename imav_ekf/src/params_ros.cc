@@ -1,105 +1,76 @@
 #include "imav_ekf/ros/params_ros.h"
 
-#include <sstream>
+#include <algorithm>
 
 namespace imav::ekf {
 namespace {
 
-class Reader {
- public:
-  Reader(const ros::NodeHandle& pnh, std::vector<std::string>* resolved) : pnh_(pnh), resolved_(resolved) {}
-
-  template <typename T>
-  void Get(const char* name, T* value) {
-    pnh_.param(name, *value, *value);
-    std::ostringstream s;
-    s << name << " = " << std::boolalpha << *value;
-    resolved_->push_back(s.str());
+// A fixed-size mask read as a list of booleans.
+template <size_t N>
+void GetMask(ParamReader* r, const char* name, std::array<bool, N>* mask, std::string* errors) {
+  std::vector<bool> list(mask->begin(), mask->end());
+  if (!r->Get(name, &list)) return;
+  if (list.size() != N) {
+    *errors += std::string("~") + name + " must list " + std::to_string(N) + " booleans, got " +
+               std::to_string(list.size()) + "; ";
+    return;
   }
-  void Get(const char* name, int* value) { GetNumber(name, value); }
-
-  template <size_t N>
-  void GetMask(const char* name, std::array<bool, N>* mask) {
-    std::vector<bool> list(mask->begin(), mask->end());
-    pnh_.param(name, list, list);
-    std::ostringstream s;
-    s << name << " = [";
-    for (size_t i = 0; i < list.size(); ++i) s << (i ? ", " : "") << std::boolalpha << list[i];
-    resolved_->push_back(s.str() + "]");
-    if (list.size() != N) {
-      errors_ << name << " must list " << N << " booleans, got " << list.size() << "; ";
-      return;
-    }
-    std::copy(list.begin(), list.end(), mask->begin());
-  }
-
-  std::string errors() const { return errors_.str(); }
-
- private:
-  template <typename T>
-  void GetNumber(const char* name, T* value) {
-    pnh_.param(name, *value, *value);
-    resolved_->push_back(std::string(name) + " = " + std::to_string(*value));
-  }
-
-  const ros::NodeHandle& pnh_;
-  std::vector<std::string>* resolved_;
-  std::ostringstream errors_;
-};
+  std::copy(list.begin(), list.end(), mask->begin());
+}
 
 }  // namespace
 
-std::string ReadFilterParams(const ros::NodeHandle& pnh, FilterParams* p, std::vector<std::string>* resolved) {
-  Reader r(pnh, resolved);
-  r.Get("gravity", &p->gravity);
-  r.Get("history_length", &p->history_length);
-  r.Get("max_pending", &p->max_pending);
-  r.Get("gyro_noise_density", &p->imu.gyro_noise_density);
-  r.Get("gyro_bias_random_walk", &p->imu.gyro_bias_random_walk);
-  r.Get("accel_noise_density", &p->imu.accel_noise_density);
-  r.Get("accel_bias_random_walk", &p->imu.accel_bias_random_walk);
-  r.Get("imu_adaptive", &p->imu.adaptive);
-  r.Get("imu_adapt_time", &p->imu.adapt_time);
-  r.Get("imu_min_scale", &p->imu.min_scale);
-  r.Get("imu_max_scale", &p->imu.max_scale);
-  r.Get("init_at_rest_window", &p->init.at_rest_window);
-  r.Get("init_at_rest_accel_tolerance", &p->init.at_rest_accel_tolerance);
-  r.Get("init_at_rest_gyro_max", &p->init.at_rest_gyro_max);
-  r.Get("init_at_rest_velocity_max", &p->init.at_rest_velocity_max);
-  r.Get("init_tilt_sigma", &p->init.tilt_sigma);
-  r.Get("init_velocity_sigma_at_rest", &p->init.velocity_sigma_at_rest);
-  r.Get("init_velocity_sigma_moving", &p->init.velocity_sigma_moving);
-  r.Get("init_gyro_bias_sigma", &p->init.gyro_bias_sigma);
-  r.Get("init_accel_bias_sigma", &p->init.accel_bias_sigma);
-  r.Get("fuse_pose", &p->pose.enabled);
-  r.GetMask("pose_mask", &p->pose.mask);
-  r.Get("pose_position_sigma_floor", &p->pose.position_sigma_floor);
-  r.Get("pose_orientation_sigma_floor", &p->pose.orientation_sigma_floor);
-  r.Get("pose_gate", &p->pose.gate);
-  r.Get("fuse_altitude", &p->altitude.enabled);
-  r.Get("altitude_sigma", &p->altitude.sigma);
-  r.Get("altitude_min_range", &p->altitude.min_range);
-  r.Get("altitude_max_range", &p->altitude.max_range);
-  r.Get("altitude_max_tilt", &p->altitude.max_tilt);
-  r.Get("altitude_gate", &p->altitude.gate);
-  r.Get("fuse_velocity", &p->velocity.enabled);
-  r.GetMask("velocity_mask", &p->velocity.mask);
-  r.Get("velocity_sigma", &p->velocity.sigma);
-  r.Get("velocity_gate", &p->velocity.gate);
-  r.Get("velocity_bias_random_walk", &p->velocity.bias_random_walk);
-  r.Get("init_velocity_bias_sigma", &p->velocity.bias_sigma);
-  r.Get("lost_after_pose_rejections", &p->health.lost_after_pose_rejections);
-  r.Get("lost_position_sigma", &p->health.lost_position_sigma);
-  r.Get("time_jump_reset", &p->health.time_jump_reset);
-  r.Get("max_imu_step", &p->health.max_imu_step);
-  r.Get("imu_delay", &p->delays.imu);
-  r.Get("pose_delay", &p->delays.pose);
-  r.Get("pose_time_sigma", &p->pose.time_sigma);
-  r.Get("pose_gap_s", &p->pose.gap_s);
-  r.Get("pose_gap_distrust_s", &p->pose.gap_distrust_s);
-  r.Get("velocity_delay", &p->delays.velocity);
-  r.Get("altitude_delay", &p->delays.altitude);
-  return r.errors() + Validate(*p);
+std::string ReadFilterParams(ParamReader* r, FilterParams* p) {
+  std::string errors;
+  r->Get("gravity", &p->gravity);
+  r->Get("history_length", &p->history_length);
+  r->Get("max_pending", &p->max_pending);
+  r->Get("gyro_noise_density", &p->imu.gyro_noise_density);
+  r->Get("gyro_bias_random_walk", &p->imu.gyro_bias_random_walk);
+  r->Get("accel_noise_density", &p->imu.accel_noise_density);
+  r->Get("accel_bias_random_walk", &p->imu.accel_bias_random_walk);
+  r->Get("imu_adaptive", &p->imu.adaptive);
+  r->Get("imu_adapt_time", &p->imu.adapt_time);
+  r->Get("imu_min_scale", &p->imu.min_scale);
+  r->Get("imu_max_scale", &p->imu.max_scale);
+  r->Get("init_at_rest_window", &p->init.at_rest_window);
+  r->Get("init_at_rest_accel_tolerance", &p->init.at_rest_accel_tolerance);
+  r->Get("init_at_rest_gyro_max", &p->init.at_rest_gyro_max);
+  r->Get("init_at_rest_velocity_max", &p->init.at_rest_velocity_max);
+  r->Get("init_tilt_sigma", &p->init.tilt_sigma);
+  r->Get("init_velocity_sigma_at_rest", &p->init.velocity_sigma_at_rest);
+  r->Get("init_velocity_sigma_moving", &p->init.velocity_sigma_moving);
+  r->Get("init_gyro_bias_sigma", &p->init.gyro_bias_sigma);
+  r->Get("init_accel_bias_sigma", &p->init.accel_bias_sigma);
+  r->Get("fuse_pose", &p->pose.enabled);
+  GetMask(r, "pose_mask", &p->pose.mask, &errors);
+  r->Get("pose_position_sigma_floor", &p->pose.position_sigma_floor);
+  r->Get("pose_orientation_sigma_floor", &p->pose.orientation_sigma_floor);
+  r->Get("pose_gate", &p->pose.gate);
+  r->Get("fuse_altitude", &p->altitude.enabled);
+  r->Get("altitude_sigma", &p->altitude.sigma);
+  r->Get("altitude_min_range", &p->altitude.min_range);
+  r->Get("altitude_max_range", &p->altitude.max_range);
+  r->Get("altitude_max_tilt", &p->altitude.max_tilt);
+  r->Get("altitude_gate", &p->altitude.gate);
+  r->Get("fuse_velocity", &p->velocity.enabled);
+  GetMask(r, "velocity_mask", &p->velocity.mask, &errors);
+  r->Get("velocity_sigma", &p->velocity.sigma);
+  r->Get("velocity_gate", &p->velocity.gate);
+  r->Get("velocity_bias_random_walk", &p->velocity.bias_random_walk);
+  r->Get("init_velocity_bias_sigma", &p->velocity.bias_sigma);
+  r->Get("lost_after_pose_rejections", &p->health.lost_after_pose_rejections);
+  r->Get("lost_position_sigma", &p->health.lost_position_sigma);
+  r->Get("time_jump_reset", &p->health.time_jump_reset);
+  r->Get("max_imu_step", &p->health.max_imu_step);
+  r->Get("imu_delay", &p->delays.imu);
+  r->Get("pose_delay", &p->delays.pose);
+  r->Get("pose_time_sigma", &p->pose.time_sigma);
+  r->Get("pose_gap_s", &p->pose.gap_s);
+  r->Get("pose_gap_distrust_s", &p->pose.gap_distrust_s);
+  r->Get("velocity_delay", &p->delays.velocity);
+  r->Get("altitude_delay", &p->delays.altitude);
+  return errors + Validate(*p);
 }
 
 }  // namespace imav::ekf

@@ -4,7 +4,7 @@
 // Publishes:  pnp/frame (imav_msgs/PnpFrame, for every detections message, stamped with it) and,
 //             per method M that succeeded, pnp/M/pose (base_link in world) and pnp/M/camera_pose
 //             (front_camera_optical in world), geometry_msgs/PoseWithCovarianceStamped, frame world.
-// Parameters: ~arena_file (required), ~methods (list; default every method),
+// Parameters (imav::ParamReader): ~arena_file (required), ~methods (list; default every method),
 //             ~max_reproj_rms_px (default 10); the arena and the threshold are reread on reset.
 // A module (imav_common/ros/module.h): stopped, it drops its inputs; ~reset forgets the camera_info
 // (the camera mount, static, stays).
@@ -35,6 +35,7 @@
 #include "imav_common/arena.h"
 #include "imav_common/names.h"
 #include "imav_common/ros/module.h"
+#include "imav_common/ros/param_reader.h"
 #include "imav_pnp/detections_to_problem.h"
 #include "imav_pnp/pnp.h"
 #include "imav_pnp/world_pose.h"
@@ -81,13 +82,13 @@ class PnpNodelet : public Module {
 
   bool Setup(std::string* error) override {
     ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    ParamReader params(getPrivateNodeHandle(), BaseParameters());
     std::vector<std::string> names;
-    if (!pnh.hasParam("methods")) {
-      for (Method m : AllMethods()) names.push_back(MethodName(m));
-    } else if (!pnh.getParam("methods", names)) {
-      return *error = "~methods must be a list of method names, e.g. [refined, rpnp]", false;
-    }
+    for (Method m : AllMethods()) names.push_back(MethodName(m));
+    params.Get("methods", &names);
+    setup_parameters_ = params.Read();  // Configure reads the rest and judges the unread ones
+    NODELET_INFO("%s set-up parameters: %s", getName().c_str(), params.Summary().c_str());
+    if (!params.error().empty()) return *error = params.error() + "e.g. [refined, rpnp]", false;
     if (names.empty()) return *error = "~methods is empty: name at least one PnP method", false;
     for (const std::string& name : names) {
       Method m;
@@ -116,18 +117,20 @@ class PnpNodelet : public Module {
   }
 
   bool Configure(std::string* error) override {
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    ParamReader params(getPrivateNodeHandle(), setup_parameters_);
     std::string arena_file;
-    if (!pnh.getParam("arena_file", arena_file)) {
-      return *error = "~arena_file is not set: it must name the arena YAML (imav_common/config/arena.yaml)", false;
+    options_ = PnpOptions{};
+    params.Require("arena_file", &arena_file);
+    params.Get("max_reproj_rms_px", &options_.max_reproj_rms_px);
+    if (!(*error = params.Finish(getName())).empty()) {
+      if (arena_file.empty()) *error += "~arena_file must name the arena YAML (imav_common/config/arena.yaml)";
+      return false;
     }
     try {
       arena_ = LoadArena(arena_file);
     } catch (const ArenaError& e) {
       return *error = e.what(), false;
     }
-    options_ = PnpOptions{};
-    pnh.param("max_reproj_rms_px", options_.max_reproj_rms_px, options_.max_reproj_rms_px);
     if (!(options_.max_reproj_rms_px > 0.0)) {
       return *error = "~max_reproj_rms_px must be positive, got " + std::to_string(options_.max_reproj_rms_px), false;
     }
@@ -259,6 +262,7 @@ class PnpNodelet : public Module {
   PnpOptions options_;
   std::vector<MethodOutput> outputs_;
   std::string methods_;
+  std::vector<std::string> setup_parameters_;
   static constexpr const char* kTfStatic = "/tf_static";  // tf2's topic of static transforms
   tf2::BufferCore tf_buffer_;
   ros::Publisher frame_pub_;

@@ -33,7 +33,8 @@ target_link_libraries(imav_common PUBLIC yaml-cpp)
 imav_strict(imav_common)
 
 # Glue shared by the stack's nodelets: message conversions, the module base.
-add_library(imav_common_ros src/tf_conversions.cc src/arena_markers.cc src/landmark_conversion.cc src/module.cc)
+add_library(imav_common_ros src/tf_conversions.cc src/arena_markers.cc src/landmark_conversion.cc src/module.cc
+  src/param_reader.cc)
 target_include_directories(imav_common_ros PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(imav_common_ros PUBLIC imav_common ${catkin_LIBRARIES})
 add_dependencies(imav_common_ros ${catkin_EXPORTED_TARGETS})
@@ -71,3 +72,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(module_lifecycle_rostest imav_common_nodelets)
   imav_strict(module_lifecycle_rostest)
 endif()
+  add_rostest_gtest(param_reader_rostest test/param_reader.test test/param_reader_rostest.cc)
+  target_link_libraries(param_reader_rostest imav_common_ros)
+  add_dependencies(param_reader_rostest imav_common_nodelets nodelet_stack)
+  imav_strict(param_reader_rostest)
+

@@ -6,6 +6,7 @@
 #include "imav_common/arena_markers.h"
 #include "imav_common/names.h"
 #include "imav_common/ros/module.h"
+#include "imav_common/ros/param_reader.h"
 
 namespace imav {
 
@@ -16,9 +17,11 @@ class ArenaMarkersNodelet : public Module {
   }
 
   bool Configure(std::string* error) override {
+    ParamReader params(getPrivateNodeHandle(), BaseParameters());
     std::string path;
-    if (!getPrivateNodeHandle().getParam("arena_file", path)) {
-      *error = "~arena_file is not set: it must name the arena YAML (imav_common/config/arena.yaml)";
+    params.Require("arena_file", &path);
+    if (!(*error = params.Finish(getName())).empty()) {
+      *error += "~arena_file must name the arena YAML (imav_common/config/arena.yaml)";
       return false;
     }
     try {

@@ -11,6 +11,7 @@
 #include "imav_common/camera_model.h"
 #include "imav_common/names.h"
 #include "imav_common/ros/module.h"
+#include "imav_common/ros/param_reader.h"
 #include "imav_common/tf_conversions.h"
 
 namespace imav {
@@ -22,9 +23,11 @@ class CameraMountTfNodelet : public Module {
   }
 
   bool Configure(std::string* error) override {
+    ParamReader params(getPrivateNodeHandle(), BaseParameters());
     std::string path;
-    if (!getPrivateNodeHandle().getParam("camera_mount_file", path)) {
-      *error = "~camera_mount_file is not set: it must name imav_common/config/front_camera_mount.yaml";
+    params.Require("camera_mount_file", &path);
+    if (!(*error = params.Finish(getName())).empty()) {
+      *error += "~camera_mount_file must name imav_common/config/front_camera_mount.yaml";
       return false;
     }
     CameraMount mount;

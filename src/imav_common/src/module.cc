@@ -137,6 +137,8 @@ bool Module::Stop(std::string* message) {
   return true;
 }
 
+std::vector<std::string> Module::BaseParameters() { return {"auto_start", "alive_period", "fault", "fault_at"}; }
+
 ModuleState Module::OnRecover(std::string* message) {
   *message = "running again";
   return ModuleState::kRunning;

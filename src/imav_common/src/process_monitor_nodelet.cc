@@ -9,7 +9,7 @@
 //      parameters now on the server: ~stop on the sources (~reset_sources, default [simulator]),
 //      then on every other module in the declared order; ~reset on those, then on the sources, which
 //      start them again.
-// Parameters: ~modules (names; default the manager's ~nodelets list without this nodelet),
+// Parameters (imav::ParamReader): ~modules (names; default the manager's ~nodelets list without this nodelet),
 //      ~late_periods (3), ~silent_wall_s (3), ~output_timeout_s (0.5), ~output_timeouts ({name: s}),
 //      ~rate (2 Hz), ~reset_sources ([simulator]).
 // Everything runs on callback queues and threads of its own, outside the manager's worker: a
@@ -30,6 +30,7 @@
 
 #include "imav_common/names.h"
 #include "imav_common/process_monitor.h"
+#include "imav_common/ros/param_reader.h"
 
 namespace imav {
 namespace {
@@ -52,20 +53,25 @@ class ProcessMonitorNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
+    ParamReader params(pnh);
     std::vector<std::string> names;
-    std::string error = ReadModules(pnh, &names);
+    const bool listed = params.Has("modules");
+    params.Get("modules", &names);
     MonitorOptions options;
     options.output_timeout_s = 0.5;  // 15 camera frames
-    pnh.param("late_periods", options.late_periods, options.late_periods);
-    pnh.param("silent_wall_s", options.silent_wall_s, options.silent_wall_s);
-    pnh.param("output_timeout_s", options.output_timeout_s, options.output_timeout_s);
+    params.Get("late_periods", &options.late_periods);
+    params.Get("silent_wall_s", &options.silent_wall_s);
+    params.Get("output_timeout_s", &options.output_timeout_s);
     std::map<std::string, double> timeouts;
-    pnh.param("output_timeouts", timeouts, timeouts);
+    params.Get("output_timeouts", &timeouts);
     for (const auto& [name, timeout] : timeouts) options.output_timeout_by_module[Resolve(name)] = timeout;
     double rate = 2.0;
-    pnh.param("rate", rate, rate);
+    params.Get("rate", &rate);
     std::vector<std::string> sources{"simulator"};
-    pnh.param("reset_sources", sources, sources);
+    params.Get("reset_sources", &sources);
+    std::string error = params.Finish(getName());
+    if (error.empty() && listed && names.empty()) error = "~modules must be a non-empty list of names";
+    if (error.empty() && !listed) error = ReadManagerList(&names);
     if (error.empty()) error = ValidateMonitorOptions(options);
     if (error.empty() && !(rate > 0.0)) error = "~rate must be > 0";
     if (!error.empty()) {
@@ -107,12 +113,8 @@ class ProcessMonitorNodelet : public nodelet::Nodelet {
 
   std::string Resolve(const std::string& name) { return getNodeHandle().resolveName(name); }
 
-  // ~modules, or the manager's ~nodelets list (nodelet_stack's) without this nodelet.
-  std::string ReadModules(const ros::NodeHandle& pnh, std::vector<std::string>* names) {
-    if (pnh.hasParam("modules")) {
-      if (!pnh.getParam("modules", *names) || names->empty()) return "~modules must be a non-empty list of names";
-      return "";
-    }
+  // Without ~modules: the manager's ~nodelets list (nodelet_stack's) without this nodelet.
+  std::string ReadManagerList(std::vector<std::string>* names) {
     XmlRpc::XmlRpcValue list;
     const std::string key = ros::this_node::getName() + "/nodelets";
     if (!ros::param::get(key, list) || list.getType() != XmlRpc::XmlRpcValue::TypeArray) {

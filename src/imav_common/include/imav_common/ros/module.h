@@ -51,6 +51,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 namespace imav {
 
@@ -103,6 +104,10 @@ class Module : public nodelet::Nodelet {
   // State changes from the module itself (holding Lock()).
   void Fail(const std::string& code, const std::string& reason);
   void Recovered(const std::string& reason);  // RECOVERING or FAILED -> RUNNING
+
+  // The private parameters this base reads (~auto_start, ~alive_period, ~fault, ~fault_at): known
+  // to a subclass's ParamReader (param_reader.h).
+  static std::vector<std::string> BaseParameters();
 
   ModuleState state() const { return state_.load(); }
   bool running() const { return state_.load() == ModuleState::kRunning; }
