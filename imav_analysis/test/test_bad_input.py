@@ -107,7 +107,7 @@ def test_missing_file_and_bad_options(tmp_path):
     rc, err = analyze(bag, "--best", "nosuch", "--no-figures", "--out", tmp_path / "o")
     assert rc == 2 and "--best nosuch" in err
     rc, err = analyze(bag, "--arena", tmp_path / "none.yaml")
-    assert rc == 2 and "cannot read the arena file" in err
+    assert rc == 2 and "arena: cannot read file" in err  # imav::LoadArena's own words
 
 
 def test_checks_decide_the_exit_code(tmp_path):

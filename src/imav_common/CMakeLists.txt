@@ -11,6 +11,7 @@ find_package(catkin REQUIRED COMPONENTS roscpp nodelet pluginlib geometry_msgs v
   diagnostic_msgs imav_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 set(IMAV_CONFIG_DIR ${PROJECT_SOURCE_DIR}/config)
 configure_file(include/imav_common/config_paths.h.in
@@ -46,6 +47,11 @@ add_library(imav_common_nodelets src/arena_markers_nodelet.cc src/camera_mount_t
 target_link_libraries(imav_common_nodelets imav_common_ros)
 imav_strict(imav_common_nodelets)
 
+# The arena, camera and mount as loaded here, as JSON, for imav_analysis (and any other language).
+add_executable(imav_arena_json src/arena_json_main.cc)
+target_link_libraries(imav_arena_json imav_common nlohmann_json::nlohmann_json)
+imav_strict(imav_arena_json)
+
 # A nodelet manager that loads the stack's nodelets itself (no loader processes).
 add_executable(nodelet_stack src/nodelet_stack_main.cc)
 target_include_directories(nodelet_stack PRIVATE ${catkin_INCLUDE_DIRS})
@@ -67,13 +73,13 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(common_nodelets_rostest imav_common_ros)
   imav_strict(common_nodelets_rostest)
 
-  add_rostest_gtest(module_lifecycle_rostest test/module_lifecycle.test test/module_lifecycle_rostest.cc)
-  target_link_libraries(module_lifecycle_rostest imav_common_ros)
-  add_dependencies(module_lifecycle_rostest imav_common_nodelets)
-  imav_strict(module_lifecycle_rostest)
-endif()
   add_rostest_gtest(param_reader_rostest test/param_reader.test test/param_reader_rostest.cc)
   target_link_libraries(param_reader_rostest imav_common_ros)
   add_dependencies(param_reader_rostest imav_common_nodelets nodelet_stack)
   imav_strict(param_reader_rostest)
 
+  add_rostest_gtest(module_lifecycle_rostest test/module_lifecycle.test test/module_lifecycle_rostest.cc)
+  target_link_libraries(module_lifecycle_rostest imav_common_ros)
+  add_dependencies(module_lifecycle_rostest imav_common_nodelets)
+  imav_strict(module_lifecycle_rostest)
+endif()

@@ -17,6 +17,7 @@
   <depend>imav_msgs</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
+  <depend>nlohmann-json3-dev</depend>
   <test_depend>rostest</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelets.xml"/>

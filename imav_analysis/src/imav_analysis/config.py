@@ -1,16 +1,17 @@
-"""The shared arena, camera and mount files (imav_common/config), read as imav_common reads them.
-
-Python cannot call imav_common's C++ loaders, so this mirrors the parts the analysis needs: the
-façade x, the frames' outer corners (src/imav_common/src/arena.cc: the opening grown by one bar
-on each framed side, corners top-left, top-right, bottom-right, bottom-left seen from outside,
-left = +y), the intrinsics and plumb_bob distortion, and base_link -> front_camera_optical."""
+"""The shared arena, camera and mount files (imav_common/config), as imav_common's C++ loaders
+read them: through imav_arena_json (src/imav_common/src/arena_json_main.cc), which writes what
+imav::LoadArena, LoadCameraInfoYaml and LoadCameraMount loaded, checks included, and serves
+CameraModel::ProjectWithJacobian. Nothing here derives corners or projects again."""
+import json
 import os
+import shutil
+import subprocess
 
 import numpy as np
-import yaml
 
-from . import rotations
 from .errors import InputError
+
+TOOL = "imav_arena_json"
 
 
 def default_config_path(name):
@@ -23,101 +24,90 @@ def default_config_path(name):
                          f"devel/setup.bash) and no path was given for {name}")
 
 
-def _load_yaml(path, what):
+def tool_path():
+    """$IMAV_ARENA_JSON, or imav_common's imav_arena_json in the sourced workspaces."""
+    explicit = os.environ.get("IMAV_ARENA_JSON")
+    if explicit:
+        return explicit
     try:
-        with open(path, encoding="utf-8") as f:
-            doc = yaml.safe_load(f)
+        from catkin.find_in_workspaces import find_in_workspaces
+
+        found = find_in_workspaces(["libexec"], project="imav_common", path=TOOL, first_match_only=True)
+    except ImportError:
+        found = []
+    found = found or [p for p in [shutil.which(TOOL)] if p]
+    if not found:
+        raise InputError(f"{TOOL} (imav_common) is not built or its workspace is not sourced "
+                         "(source devel/setup.bash, or set IMAV_ARENA_JSON)")
+    return found[0]
+
+
+def _run(args):
+    try:
+        done = subprocess.run([tool_path()] + args, capture_output=True, text=True, check=False)
     except OSError as e:
-        raise InputError(f"cannot read the {what} file {path}: {e.strerror}")
-    except yaml.YAMLError as e:
-        raise InputError(f"{path}: not valid YAML ({e})")
-    if not isinstance(doc, dict):
-        raise InputError(f"{path}: the {what} file must be a mapping")
-    return doc
-
-
-def _get(doc, path, key_path):
-    node = doc
-    for key in key_path.split("."):
-        if not isinstance(node, dict) or key not in node:
-            raise InputError(f"{path}: missing key {key_path}")
-        node = node[key]
-    return node
-
-
-def _numbers(doc, path, key_path, count):
-    value = _get(doc, path, key_path)
-    try:
-        arr = np.asarray(value, dtype=float).reshape(-1)
-    except (TypeError, ValueError):
-        raise InputError(f"{path}: {key_path} must be numbers")
-    if len(arr) != count or not np.all(np.isfinite(arr)):
-        raise InputError(f"{path}: {key_path} must be {count} finite numbers")
-    return arr
+        raise InputError(f"cannot run {TOOL}: {e.strerror}")
+    if done.returncode != 0:
+        raise InputError(done.stderr.strip() or f"{TOOL} failed with status {done.returncode}")
+    return json.loads(done.stdout)
 
 
 class Arena:
+    """The façade x and the frames' outer corners (world, Corner order), as imav::LoadArena has them."""
+
     def __init__(self, path):
-        doc = _load_yaml(path, "arena")
+        doc = _run(["--arena", path])["arena"]
         self.path = path
-        self.facade_x = float(_numbers(doc, path, "house.min", 3)[0])
-        self.corners = {}  # landmark id -> (4, 3) world corners in Corner order
-        for lid in ("door", "window"):
-            key = f"entries.{lid}"
-            centre_y = float(_numbers(doc, path, key + ".centre_y", 1)[0])
-            bottom_z = float(_numbers(doc, path, key + ".bottom_z", 1)[0])
-            width = float(_numbers(doc, path, key + ".width", 1)[0])
-            height = float(_numbers(doc, path, key + ".height", 1)[0])
-            bar = float(_numbers(doc, path, key + ".frame_bar", 1)[0])
-            sides = _get(doc, path, key + ".frame_sides")
-            bottom = bar if isinstance(sides, list) and "bottom" in sides else 0.0
-            y0, y1 = centre_y - width / 2 - bar, centre_y + width / 2 + bar
-            z0, z1 = bottom_z - bottom, bottom_z + height + bar
-            x = self.facade_x
-            self.corners[lid] = np.array([[x, y1, z1], [x, y0, z1], [x, y0, z0], [x, y1, z0]])
+        self.facade_x = float(doc["facade_x"])
+        self.corners = {lid: np.asarray(lm["outer_corners"], dtype=float) for lid, lm in doc["landmarks"].items()}
 
 
 class Camera:
-    """Pinhole K with plumb_bob distortion D (k1 k2 p1 p2 k3) and the base -> optical mount."""
+    """imav::CameraModel and the base -> optical mount; project() asks the C++ model itself."""
 
     def __init__(self, info_path, mount_path):
-        info = _load_yaml(info_path, "camera_info")
-        self.K = _numbers(info, info_path, "camera_matrix.data", 9).reshape(3, 3)
-        self.D = _numbers(info, info_path, "distortion_coefficients.data", 5)
-        self.width = int(_numbers(info, info_path, "image_width", 1)[0])
-        self.height = int(_numbers(info, info_path, "image_height", 1)[0])
-        mount = _load_yaml(mount_path, "camera mount")
-        t = _numbers(mount, mount_path, "translation", 3)
-        rpy = np.radians(_numbers(mount, mount_path, "rpy_deg", 3))
-        orpy = np.radians(_numbers(mount, mount_path, "optical_rpy_deg", 3))
-        # p_base = R_base_optical p_optical + t_base_optical (the optical frame sits at the link).
-        self.R_base_optical = rotations.from_rpy(*rpy) @ rotations.from_rpy(*orpy)
-        self.t_base_optical = t
-
-    def distort(self, n):
-        """plumb_bob on normalised points (N, 2), and its Jacobians d distorted / d n (N, 2, 2)."""
-        k1, k2, p1, p2, k3 = self.D
-        x, y = n[:, 0], n[:, 1]
-        r2 = x * x + y * y
-        radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3))
-        dradial = k1 + r2 * (2 * k2 + 3 * r2 * k3)  # d radial / d r2
-        xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x)
-        yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y
-        J = np.empty((len(n), 2, 2))
-        J[:, 0, 0] = radial + 2 * x * x * dradial + 2 * p1 * y + 6 * p2 * x
-        J[:, 0, 1] = 2 * x * y * dradial + 2 * p1 * x + 2 * p2 * y
-        J[:, 1, 0] = 2 * x * y * dradial + 2 * p1 * x + 2 * p2 * y
-        J[:, 1, 1] = radial + 2 * y * y * dradial + 6 * p1 * y + 2 * p2 * x
-        return np.stack([xd, yd], 1), J
+        doc = _run(["--camera-info", info_path, "--camera-mount", mount_path])["camera"]
+        self.info_path = info_path
+        self.K = np.asarray(doc["K"], dtype=float)
+        self.D = np.asarray(doc["D"], dtype=float)
+        self.width, self.height = int(doc["width"]), int(doc["height"])
+        # p_base = R_base_optical p_optical + t_base_optical.
+        self.R_base_optical = np.asarray(doc["R_base_optical"], dtype=float)
+        self.t_base_optical = np.asarray(doc["t_base_optical"], dtype=float)
+        self._server = None
 
     def project(self, p_optical):
-        """Raw pixels (N, 2) of optical-frame points (N, 3), and d pixel / d point (N, 2, 3)."""
-        X, Y, Z = p_optical[:, 0], p_optical[:, 1], p_optical[:, 2]
-        n = np.stack([X / Z, Y / Z], 1)
-        dn = np.zeros((len(Z), 2, 3))
-        dn[:, 0, 0], dn[:, 0, 2] = 1 / Z, -X / Z ** 2
-        dn[:, 1, 1], dn[:, 1, 2] = 1 / Z, -Y / Z ** 2
-        m, dm = self.distort(n)
-        A = self.K[:2, :2]
-        px = m @ A.T + self.K[:2, 2]
-        return px, A @ dm @ dn
+        """Raw pixels (N, 2) of optical-frame points (N, 3), and d pixel / d point (N, 2, 3); NaN
+        for a point behind the camera."""
+        points = np.asarray(p_optical, dtype=float).reshape(-1, 3)
+        answer = self._ask(json.dumps(points.tolist()))
+        nan_px, nan_J = [np.nan] * 2, [[np.nan] * 3] * 2
+        px = np.array([p if p is not None else nan_px for p in answer["px"]], dtype=float).reshape(-1, 2)
+        J = np.array([j if j is not None else nan_J for j in answer["J"]], dtype=float).reshape(-1, 2, 3)
+        return px, J
+
+    def _ask(self, line):
+        if self._server is None or self._server.poll() is not None:
+            try:
+                self._server = subprocess.Popen([tool_path(), "--camera-info", self.info_path, "--project"],
+                                                stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+            except OSError as e:
+                raise InputError(f"cannot run {TOOL}: {e.strerror}")
+        self._server.stdin.write(line + "\n")
+        self._server.stdin.flush()
+        reply = self._server.stdout.readline()
+        if not reply:
+            raise InputError(f"{TOOL} --project ended without an answer")
+        return json.loads(reply)
+
+    def close(self):
+        if self._server is not None:
+            self._server.stdin.close()
+            self._server.wait()
+            self._server = None
+
+    def __del__(self):
+        try:
+            self.close()
+        except (OSError, ValueError):
+            pass
