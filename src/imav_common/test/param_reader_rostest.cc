@@ -86,6 +86,31 @@ TEST(ParamReader, NamesThePrivateParametersNobodyRead) {
   EXPECT_EQ(unread, (std::vector<std::string>{"colour_typo", "nested_typo"}));
 }
 
+// What Finish() logs, caught on the way out.
+class Captured : public ros::console::LogAppender {
+ public:
+  void log(ros::console::Level level, const char* str, const char*, const char*, int) override {
+    (level == ros::console::levels::Warn ? warnings : infos).push_back(str);
+  }
+  std::vector<std::string> infos, warnings;
+};
+
+TEST(ParamReader, FinishLogsTheValuesAndWarnsAboutEachUnreadParameterByName) {
+  ParamReader r(ros::NodeHandle("~"), {"a_double", "an_int_as_double", "an_int", "a_flag", "a_list", "a_mask",
+                                       "a_map", "wrong_type", "arena_file"});
+  std::string name;
+  r.Get("a_name", &name);
+  Captured log;
+  ros::console::register_appender(&log);
+  const std::string error = r.Finish("/checked");
+  ros::console::deregister_appender(&log);
+  EXPECT_EQ(error, "");
+  EXPECT_TRUE(AnyContains(log.infos, "/checked parameters: a_name = \"door\" (set)"));
+  ASSERT_EQ(log.warnings.size(), 2u);
+  EXPECT_TRUE(AnyContains(log.warnings, "/checked: private parameter ~colour_typo is set but nothing reads it"));
+  EXPECT_TRUE(AnyContains(log.warnings, "/checked: private parameter ~nested_typo is set but nothing reads it"));
+}
+
 // The module path: a nodelet_stack whose camera mount nodelet gets a number for its file name.
 TEST(ParamReader, AModuleWithAWrongTypedParameterStopsNamingIt) {
   ros::NodeHandle nh;
