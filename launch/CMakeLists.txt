@@ -18,6 +18,7 @@ if(CATKIN_ENABLE_TESTING)
   # Lockstep: two live flights with one seed are identical.
   add_rostest(test/mission_repeat.test)
   add_rostest(test/mission_repeat_no_latency.test)
+  add_rostest(test/mission_repeat_ardrone2.test)
   # A stack reset (every module's ~reset) flies a seed as a fresh launch does.
   add_rostest(test/mission_reset_repeat.test)
   # The modules and the process monitor: a stopped, restarted, frozen and stalled detector, and a

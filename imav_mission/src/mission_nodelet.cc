@@ -252,10 +252,12 @@ class MissionNodelet : public Module {
     for (const imav_msgs::ModuleHealth& m : health->modules) {
       if (std::find(critical_modules_.begin(), critical_modules_.end(), m.module) == critical_modules_.end()) continue;
       if (m.level != imav_msgs::ModuleHealth::ERROR) continue;  // ok, not heard from yet, recovering
-      // A FAILED module still answers every frame; a FAILED EKF that says it is lost is the ekf_lost
-      // failsafe's, which asks for its recovery.
+      // A FAILED module still answers every frame. A FAILED EKF is the ekf_lost failsafe's, which
+      // reads the EKF's own status in the pipeline's order and asks for its recovery: the monitor's
+      // verdict runs on threads of its own and may come before that status or after the recovery
+      // began, so acting on it would make a lockstep flight depend on thread timing.
       const bool failed = m.state == imav_msgs::ModuleAlive::FAILED;
-      if (!(failed && m.module == ekf_module_ && health_ == FilterHealth::kLost)) {
+      if (!(failed && m.module == ekf_module_)) {
         unhealthy += (unhealthy.empty() ? "" : "; ") + m.module + ": " + m.message;
       }
       if (!failed) frames_expected = false;  // stopped, silent, or its outputs stopped
