@@ -188,7 +188,7 @@ bool ReadSettings(const ros::NodeHandle& pnh, NodeletSettings* s, std::string* l
   r.Get("motion_blur_samples", &g.motion_blur_samples);
   r.Get("exposure_time", &g.exposure_time);
   r.Get("distractors", &s->distractors);
-  // The camera as it really is (camera_effects.h, render/shutter_remap.h).
+  // The camera as it really is (camera_effects.h, imav_sim/render/shutter_remap.h).
   r.Get("image_motion_blur", &g.image_motion_blur);
   r.Get("image_motion_blur_max_taps", &g.image_motion_blur_max_taps);
   r.Get("rolling_shutter_readout", &g.rolling_shutter_readout);

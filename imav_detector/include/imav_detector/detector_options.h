@@ -66,7 +66,7 @@ struct DetectorOptions {
   int CoarseScaleFor(int width) const;
 };
 
-// Every option with its name (the nodelet's private parameter and config/detector.yaml's key):
+// Every option with its name (the nodelet's private parameter and its key in config/detector.yaml):
 // visit(const char* name, T* field) for T in int, double, bool.
 template <class Visit>
 void VisitOptions(DetectorOptions* o, Visit&& visit) {
