@@ -7,14 +7,14 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS imav_common imav_msgs rosbag nav_msgs)
+find_package(catkin REQUIRED COMPONENTS imav_common imav_msgs rosbag nav_msgs sensor_msgs)
 find_package(Ceres REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES imav_calibrate
-  CATKIN_DEPENDS imav_common imav_msgs rosbag nav_msgs
+  CATKIN_DEPENDS imav_common imav_msgs rosbag nav_msgs sensor_msgs
 )
 
 # The ROS-free core: the bundle adjustment over a flight's corners.
@@ -40,4 +40,10 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(imav_calibrate_test PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(imav_calibrate_test imav_calibrate ${OpenCV_LIBS} gtest_main)
   imav_strict(imav_calibrate_test)
+
+  # On a rendered flight (flies the manoeuvre under ardrone2, then calibrates): catkin 0.8 has no
+  # pytest macro.
+  catkin_run_tests_target("pytest" flight_calibration "pytest-flight_calibration.xml"
+    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test/test_flight_calibration.py --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-flight_calibration.xml"
+    DEPENDENCIES imav_calibrate_tool true_lens)
 endif()

@@ -10,6 +10,7 @@
   <depend>imav_msgs</depend>
   <depend>rosbag</depend>
   <depend>nav_msgs</depend>
+  <depend>sensor_msgs</depend>
   <depend>libceres-dev</depend>
   <depend>libopencv-dev</depend>
   <depend>eigen</depend>

@@ -3,6 +3,7 @@
 #include <imav_msgs/LandmarkDetections.h>
 #include <imav_msgs/Navdata.h>
 #include <nav_msgs/Odometry.h>
+#include <sensor_msgs/Imu.h>
 #include <sensor_msgs/TimeReference.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -21,6 +22,20 @@ namespace {
 struct Attitude {
   double roll, pitch, sigma;
 };
+
+// The sample nearest to t within max_gap, or null.
+template <typename T>
+const T* Nearest(const std::map<double, T>& samples, double t, double max_gap) {
+  const T* best = nullptr;
+  double gap = max_gap;
+  const auto it = samples.lower_bound(t);
+  if (it != samples.end() && it->first - t <= gap) {
+    best = &it->second;
+    gap = it->first - t;
+  }
+  if (it != samples.begin() && t - std::prev(it)->first <= gap) best = &std::prev(it)->second;
+  return best;
+}
 
 struct BodyTruth {
   Eigen::Vector3d position;
@@ -58,10 +73,19 @@ BagFrames ReadBagFrames(const std::string& path, const Arena& arena, const BagOp
   const std::string odom = o.topic_prefix + topics::kEkfOdom;
 
   std::map<double, Attitude> attitudes;  // by stamp
+  std::map<double, Eigen::Vector3d> rates, velocities;  // body-frame gyro (rad/s), navdata velocity (m/s)
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(o.topic_prefix + topics::kImu))) {
+    if (const auto imu = m.instantiate<sensor_msgs::Imu>()) {
+      const Eigen::Vector3d w(imu->angular_velocity.x, imu->angular_velocity.y, imu->angular_velocity.z);
+      if (w.allFinite()) rates[imu->header.stamp.toSec()] = w;
+    }
+  }
   const std::string attitude_topic = o.topic_prefix + (o.attitude_from_ekf ? topics::kEkfOdom : topics::kNavdata);
   for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(attitude_topic))) {
     if (const auto nav = m.instantiate<imav_msgs::Navdata>()) {
       constexpr double kRad = M_PI / 180.0;
+      const Eigen::Vector3d v = 1e-3 * Eigen::Vector3d(nav->vx, nav->vy, nav->vz);  // mm/s
+      if (v.allFinite()) velocities[nav->header.stamp.toSec()] = v;
       if (std::isfinite(nav->rotX) && std::isfinite(nav->rotY)) {
         attitudes[nav->header.stamp.toSec()] = {nav->rotX * kRad, nav->rotY * kRad, o.navdata_attitude_sigma};
       }
@@ -111,14 +135,7 @@ BagFrames ReadBagFrames(const std::string& path, const Arena& arena, const BagOp
     ++out.images;
     if (index++ % o.every != 0) continue;
     const double t = msg->header.stamp.toSec() - o.image_delay;
-    auto it = attitudes.lower_bound(t);
-    const Attitude* best = nullptr;
-    double gap = o.max_attitude_gap;
-    if (it != attitudes.end() && it->first - t <= gap) {
-      best = &it->second;
-      gap = it->first - t;
-    }
-    if (it != attitudes.begin() && t - std::prev(it)->first <= gap) best = &std::prev(it)->second;
+    const Attitude* best = Nearest(attitudes, t, o.max_attitude_gap);
     if (!best) {
       ++out.without_attitude;
       continue;
@@ -128,6 +145,8 @@ BagFrames ReadBagFrames(const std::string& path, const Arena& arena, const BagOp
     f.roll = best->roll;
     f.pitch = best->pitch;
     f.attitude_sigma = best->sigma;
+    if (const Eigen::Vector3d* w = Nearest(rates, t, o.max_attitude_gap)) f.angular_velocity = *w;
+    if (const Eigen::Vector3d* v = Nearest(velocities, t, o.max_attitude_gap)) f.velocity = *v;
     for (const auto& lm : msg->landmarks) {
       const imav::Landmark* known = nullptr;
       for (const imav::Landmark* a : arena.Landmarks())

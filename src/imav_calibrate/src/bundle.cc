@@ -1,5 +1,7 @@
 #include "imav_calibrate/bundle.h"
 
+#include "imav_common/so3.h"
+
 #include <ceres/ceres.h>
 
 #include <Eigen/Core>
@@ -42,14 +44,23 @@ Eigen::Isometry3d WorldFromBase(const double* pose) {
 
 // One corner's reprojection error over its sigma, through the stack's own camera model
 // (imav_common): differentiated numerically, so that the lens model exists once.
+// With a rolling shutter, the corner's row was read `dt` from the frame's stamp, when the body had
+// turned by its angular velocity and moved by its velocity (both body-frame, constant over a frame).
 struct Reprojection {
   const CameraModel* nominal;
   const CameraMount* nominal_mount;
   CornerObservation obs;
+  Eigen::Vector3d angular_velocity, velocity;
 
-  bool operator()(const double* intrinsics, const double* mount, const double* pose, double* residual) const {
+  bool operator()(const double* intrinsics, const double* mount, const double* pose, const double* readout,
+                  double* residual) const {
     const CameraModel camera = WithIntrinsics(*nominal, intrinsics);
-    const Eigen::Isometry3d world_from_optical = WorldFromBase(pose) * WithMount(*nominal_mount, mount).BaseToOptical();
+    const double dt = (obs.px.y() / std::max(1, camera.height - 1) - 0.5) * readout[0];
+    Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+    moved.linear() = Exp(angular_velocity * dt);
+    moved.translation() = velocity * dt;
+    const Eigen::Isometry3d world_from_optical =
+        WorldFromBase(pose) * moved * WithMount(*nominal_mount, mount).BaseToOptical();
     Eigen::Vector2d px;
     if (!camera.Project(world_from_optical.inverse() * obs.world, &px)) return false;
     residual[0] = (px.x() - obs.px.x()) / obs.sigma_px;
@@ -81,6 +92,16 @@ struct IntrinsicsPrior {
   }
 };
 
+// The readout around its start (0: a global shutter) with a wide sigma: the frames' motion decides.
+struct ReadoutPrior {
+  double start, sigma;
+  template <typename T>
+  bool operator()(const T* readout, T* residual) const {
+    residual[0] = (readout[0] - start) / sigma;
+    return true;
+  }
+};
+
 // A frame's body pose from its corners alone, with the nominal lens.
 bool InitialPose(const CameraModel& camera, const CameraMount& mount, const CalibrationFrame& f, double* pose) {
   Eigen::Isometry3d world_from_optical;
@@ -101,6 +122,7 @@ struct Problem {
   std::vector<std::array<double, kPose>> poses;
   std::array<double, kIntrinsics> intrinsics{};
   std::array<double, kMount> mount{};
+  double readout = 0.0;
 };
 
 // Reprojection RMS per coordinate (pixels) of each frame, and over all.
@@ -113,9 +135,9 @@ double RmsPx(const Problem& p, const CameraModel& nominal, const CameraMount& no
     double sum = 0.0;
     int k = 0;
     for (const auto& c : p.frames[i].corners) {
-      Reprojection r{&nominal, &nominal_mount, c};
+      Reprojection r{&nominal, &nominal_mount, c, p.frames[i].angular_velocity, p.frames[i].velocity};
       double res[2];
-      if (!r(p.intrinsics.data(), p.mount.data(), p.poses[i].data(), res)) {
+      if (!r(p.intrinsics.data(), p.mount.data(), p.poses[i].data(), &p.readout, res)) {
         sum += 1e12;  // behind the camera
         ++k;
         continue;
@@ -135,10 +157,10 @@ void Solve(Problem* p, const CameraModel& nominal, const CameraMount& nominal_mo
   for (size_t i = 0; i < p->frames.size(); ++i) {
     const CalibrationFrame& f = p->frames[i];
     for (const auto& c : f.corners) {
-      auto* cost = new ceres::NumericDiffCostFunction<Reprojection, ceres::CENTRAL, 2, kIntrinsics, kMount, kPose>(
-          new Reprojection{&nominal, &nominal_mount, c});
+      auto* cost = new ceres::NumericDiffCostFunction<Reprojection, ceres::CENTRAL, 2, kIntrinsics, kMount, kPose, 1>(
+          new Reprojection{&nominal, &nominal_mount, c, f.angular_velocity, f.velocity});
       problem->AddResidualBlock(cost, new ceres::HuberLoss(o.huber_sigmas), p->intrinsics.data(), p->mount.data(),
-                                p->poses[i].data());
+                                p->poses[i].data(), &p->readout);
     }
     if (f.attitude_sigma > 0.0) {
       problem->AddResidualBlock(new ceres::AutoDiffCostFunction<AttitudePrior, 2, kPose>(
@@ -153,10 +175,14 @@ void Solve(Problem* p, const CameraModel& nominal, const CameraMount& nominal_mo
   problem->AddResidualBlock(new ceres::AutoDiffCostFunction<IntrinsicsPrior, kIntrinsics, kIntrinsics>(
                                 new IntrinsicsPrior(prior)),
                             nullptr, p->intrinsics.data());
+  problem->AddResidualBlock(new ceres::AutoDiffCostFunction<ReadoutPrior, 1, 1>(new ReadoutPrior{o.readout, o.readout_prior_sigma}),
+                            nullptr, &p->readout);
   if (!free_camera) {
     problem->SetParameterBlockConstant(p->intrinsics.data());
     problem->SetParameterBlockConstant(p->mount.data());
+    problem->SetParameterBlockConstant(&p->readout);
   } else {
+    if (!o.estimate_readout) problem->SetParameterBlockConstant(&p->readout);
     if (!o.estimate_distortion) {
       problem->SetManifold(p->intrinsics.data(), new ceres::SubsetManifold(kIntrinsics, {4, 5, 6, 7}));
     }
@@ -271,6 +297,7 @@ CalibrationResult Calibrate(const CameraModel& nominal, const CameraMount& nomin
   }
   p.intrinsics = {nominal.K(0, 0), nominal.K(1, 1), nominal.K(0, 2), nominal.K(1, 2),
                   nominal.D[0],    nominal.D[1],    nominal.D[2],    nominal.D[3]};
+  p.readout = o.readout;
 
   // Before: every frame's pose fitted alone with the nominal lens. Frames it cannot explain go.
   RequireFrames(p, o);
@@ -282,6 +309,7 @@ CalibrationResult Calibrate(const CameraModel& nominal, const CameraMount& nomin
     Problem kept;
     kept.intrinsics = p.intrinsics;
     kept.mount = p.mount;
+    kept.readout = p.readout;
     for (size_t i = 0; i < p.frames.size(); ++i) {
       if (per_frame[i] <= o.max_initial_rms_px) {
         kept.frames.push_back(p.frames[i]);
@@ -292,7 +320,8 @@ CalibrationResult Calibrate(const CameraModel& nominal, const CameraMount& nomin
     }
     p = std::move(kept);
   }
-  const int free_parameters = 4 + (o.estimate_distortion ? 4 : 0) + (o.estimate_mount ? 2 : 0);
+  const int free_parameters =
+      4 + (o.estimate_distortion ? 4 : 0) + (o.estimate_mount ? 2 : 0) + (o.estimate_readout ? 1 : 0);
   RequireFrames(p, o);
   out.rms_before_px = RmsPx(p, nominal, nominal_mount, nullptr);
 
@@ -318,6 +347,7 @@ CalibrationResult Calibrate(const CameraModel& nominal, const CameraMount& nomin
   out.variance_factor = dof > 0 ? 2.0 * cost / dof : 1.0;
   const double scale = std::max(1.0, out.variance_factor);
 
+  double readout_variance = 0.0;
   Eigen::Matrix<double, kIntrinsics + kMount, kIntrinsics + kMount> cov =
       Eigen::Matrix<double, kIntrinsics + kMount, kIntrinsics + kMount>::Zero();
   {
@@ -327,8 +357,11 @@ CalibrationResult Calibrate(const CameraModel& nominal, const CameraMount& nomin
     ceres::Covariance covariance(co);
     std::vector<std::pair<const double*, const double*>> blocks = {{p.intrinsics.data(), p.intrinsics.data()},
                                                                    {p.intrinsics.data(), p.mount.data()},
-                                                                   {p.mount.data(), p.mount.data()}};
+                                                                   {p.mount.data(), p.mount.data()},
+                                                                   {&p.readout, &p.readout}};
     if (covariance.Compute(blocks, &problem)) {
+      covariance.GetCovarianceBlock(&p.readout, &p.readout, &readout_variance);
+      readout_variance *= scale;
       double ii[kIntrinsics * kIntrinsics], im[kIntrinsics * kMount], mm[kMount * kMount];
       covariance.GetCovarianceBlock(p.intrinsics.data(), p.intrinsics.data(), ii);
       covariance.GetCovarianceBlock(p.intrinsics.data(), p.mount.data(), im);
@@ -367,6 +400,8 @@ CalibrationResult Calibrate(const CameraModel& nominal, const CameraMount& nomin
     }
     out.parameters.push_back(e);
   }
+  out.readout = p.readout;
+  out.parameters.push_back({"readout_ms", 0.0, 1e3 * p.readout, 1e3 * std::sqrt(std::max(0.0, readout_variance))});
   for (int a = 0; a < kIntrinsics + kMount; ++a) {
     for (int b = a + 1; b < kIntrinsics + kMount; ++b) {
       const double d = std::sqrt(cov(a, a) * cov(b, b));

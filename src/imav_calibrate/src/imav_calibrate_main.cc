@@ -25,6 +25,8 @@ constexpr const char* kUsage =
     "  --every N      one image in N (default 3)\n"
     "  --image-delay  seconds by which the images' stamps are later than the attitude's (default 0)\n"
     "  --attitude-from-ekf  roll and pitch priors from ekf/odom instead of navdata's rotX, rotY\n"
+    "  --global-shutter     no rolling-shutter readout (estimated by default from the frames' motion)\n"
+    "  --readout S          a rolling shutter's known readout, first row to last, s (held, not estimated)\n"
     "  --evaluate TRUE.yaml  simulated flights: judge against the ground truth in the bags and the true lens\n"
     "                 (the detector's corner error, PnP's camera position RMS through each lens)\n"
     "  --json FILE    the result, machine-readable\n";
@@ -85,6 +87,13 @@ Args Parse(int argc, char** argv) {
       a.evaluate = value();
     } else if (s == "--json") {
       a.json = value();
+    } else if (s == "--global-shutter") {
+      a.options.estimate_readout = false;
+      a.options.readout = 0.0;
+    } else if (s == "--readout") {
+      a.options.readout = Number(s, value());
+      if (a.options.readout < 0.0 || a.options.readout > 0.1) Fail("--readout takes seconds in [0, 0.1]");
+      a.options.estimate_readout = false;
     } else if (s == "--attitude-from-ekf") {
       a.bag_options.attitude_from_ekf = true;
     } else if (s == "--no-distortion") {

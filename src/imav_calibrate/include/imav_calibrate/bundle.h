@@ -1,16 +1,18 @@
 // Calibration of the front camera from a flight: bundle adjustment (Ceres) over the detected outer
 // corners of the arena's frames, whose world positions the arena gives.
 //
-// Unknowns (with a weak prior around the nominal lens, bundle.cc): the intrinsics fx, fy, cx, cy and plumb_bob k1, k2, p1, p2 (k3 stays at its nominal
-// value), the camera mount's roll and pitch (a rotation of front_camera_link in base_link), and
-// every frame's body pose (position, roll, pitch, yaw), left free. Residuals: each corner's
-// reprojection error over its sigma (Huber beyond a few sigmas), and each frame's roll and pitch
-// against the IMU-driven attitude at the image's time, over its sigma.
+// Unknowns, with a weak prior around the nominal lens (bundle.cc): the intrinsics fx, fy, cx, cy
+// and plumb_bob k1, k2, p1, p2 (k3 stays at its nominal value); the camera mount's roll and pitch
+// (a rotation of front_camera_link in base_link); a rolling shutter's readout (each corner is seen
+// from the pose its row's time gives, from the frame's measured motion); and every frame's body
+// pose (position, roll, pitch, yaw), left free. Residuals: each corner's reprojection error over
+// its sigma (Huber beyond a few sigmas), and each frame's roll and pitch against the drone's own
+// attitude (navdata) at the image's time, over its sigma.
 //
 // Observability. The corners lie on one plane (the façade), eight at most per frame. Seen head-on,
 // cy trades with pitch and fx, fy with depth. The attitude prior separates cy from the camera's
 // pitch and the mount's pitch from the body's; frames at several distances, yaws and heights
-// (docs/calibration.md's manoeuvre) separate the focal lengths from depth and spread the corners
+// (the manoeuvre in docs/calibration.md) separate the focal lengths from depth and spread the corners
 // over the image for the distortion. The mount's yaw is not observable while every frame's yaw is
 // free: it stays at its nominal value, and the result says so.
 #pragma once
@@ -36,11 +38,21 @@ struct CalibrationFrame {
   // The body's roll and pitch at the image's time (radians, ZYX Euler angles of base_link in the
   // world) from the IMU-driven estimate, with one sigma; sigma <= 0: no prior for this frame.
   double roll = 0.0, pitch = 0.0, attitude_sigma = 0.0;
+  // The body's motion at the image's time, for a rolling shutter (each row read at its own time):
+  // angular velocity (rad/s, gyro) and velocity (m/s, navdata), both in base_link.
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
 };
 
 struct CalibrationOptions {
   bool estimate_distortion = true;   // k1, k2, p1, p2
   bool estimate_mount = true;        // the mount's roll and pitch (needs attitude priors)
+  // A rolling shutter's readout (s from the first row's time to the last's), estimated from the
+  // frames' motion, around 0 with this sigma; row v of an image is seen at its stamp plus
+  // (v / (height - 1) - 0.5) * readout. Off: a global shutter.
+  bool estimate_readout = true;
+  double readout_prior_sigma = 0.05;
+  double readout = 0.0;  // s: the readout's start (and its value when not estimated: a known sensor's)
   double huber_sigmas = 3.0;         // residuals beyond this many sigmas weigh linearly
   double max_initial_rms_px = 25.0;  // a frame whose pose alone leaves more (nominal lens) is dropped
   int min_corners = 5;               // per frame
@@ -49,7 +61,7 @@ struct CalibrationOptions {
 };
 
 struct ParameterEstimate {
-  std::string name;   // fx fy cx cy k1 k2 p1 p2 mount_roll_deg mount_pitch_deg
+  std::string name;   // fx fy cx cy k1 k2 p1 p2 mount_roll_deg mount_pitch_deg readout_ms
   double nominal = 0.0;
   double value = 0.0;
   double sigma = 0.0;  // one sigma, scaled by the fit's residual when that exceeds the detector's sigmas
@@ -58,6 +70,7 @@ struct ParameterEstimate {
 struct CalibrationResult {
   CameraModel camera;  // the estimated lens (size and name as the nominal one)
   CameraMount mount;   // the estimated mount
+  double readout = 0.0;  // s: the estimated rolling-shutter readout (0 with estimate_readout off)
   std::vector<ParameterEstimate> parameters;
   // Reprojection RMS per coordinate, pixels, over the corners used: with the nominal lens and mount
   // (each frame's pose fitted alone), and after the calibration.
