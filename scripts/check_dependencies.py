@@ -989,7 +989,8 @@ class Checker:
                         if len(args) >= 2 and args[0] in ("load", "standalone") and "/" in args[1]:
                             self.ros_node(args[1].split("/")[0], None, where)
                 for attr in ("launch-prefix", "command"):
-                    if el.get(attr):
+                    # <param command="..."> runs a command; <rosparam command="load"> names a verb.
+                    if el.get(attr) and not (attr == "command" and el.tag == "rosparam"):
                         for line in launch_command_lines(el.get(attr)):
                             ShellScanner(self, where).scan(line)
         return len(files)
