@@ -181,7 +181,7 @@ def test_worker_killed_mid_flight(reference, dask_cluster, workdir):
     out = workdir / "killed"
     log = open(workdir / "killed.log", "w")
     campaign = subprocess.Popen(in_workspace(CAMPAIGN, "--out", out, "--runs", RUNS, "--seed", SEED, "--scheduler",
-                                             dask_cluster.address), env=workspace_env(), stdout=log,
+                                             dask_cluster.address, "--", PROFILE), env=workspace_env(), stdout=log,
                                 stderr=subprocess.STDOUT, start_new_session=True)
     victim = None
     try:
