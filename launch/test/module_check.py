@@ -12,6 +12,12 @@ Private parameters:
   wait_for_mission (true): then the mission's result JSON (result_file, timeout_s) is judged as in
           mission_result_check.py (expect_success, expect_reason, expect_crossed, max_collisions,
           expect_decisions: pieces of text, each of which some decision must hold).
+  restart only, hover_s (the mission's hover_before_land_s, 2.0): the test's service calls run on the
+          wall clock while the simulator runs several times faster, so when the module is healthy
+          again is measured, not chosen. Healthy again (the monitor's first OK) more than
+          policy_margin_s (0.2) before the hover ends: the mission must resume, and the expect_*
+          parameters hold; more than that after: it must have landed (module_unhealthy, no
+          collision); in between, either.
 """
 import json
 import os
@@ -62,6 +68,7 @@ class ModuleCheck(unittest.TestCase):
         timeout_s = rospy.get_param("~timeout_s", 200.0)
         within = rospy.get_param("~flag_within_s", 0.5)
         self.wait(lambda: rospy.get_time() > 0.0, 60.0, "the simulator's clock")
+        healthy_at = hover_end = margin = None
         if action in ("stop", "restart"):
             stop_at = rospy.get_param("~stop_at_s", 6.0)
             self.wait(lambda: rospy.get_time() >= stop_at, 120.0, "sim time %.1f s" % stop_at)
@@ -84,6 +91,10 @@ class ModuleCheck(unittest.TestCase):
             self.call(module + "/start")
             self.wait(lambda: self.health and self.health[-1][1].get(module, (None,))[0] == ModuleHealth.OK, 30.0,
                       "%s healthy again" % module)
+            healthy_at = next(t for t, m in self.health if t > stamp and m.get(module, (None,))[0] == ModuleHealth.OK)
+            hover_end = stamp + rospy.get_param("~hover_s", 2.0)
+            margin = rospy.get_param("~policy_margin_s", 0.2)
+            rospy.loginfo("%s healthy again at t = %.3f s; the hover ends at t = %.3f s", module, healthy_at, hover_end)
         if not rospy.get_param("~wait_for_mission", True):
             return
         self.wait(lambda: self.done, timeout_s, "the end of the mission")
@@ -93,11 +104,20 @@ class ModuleCheck(unittest.TestCase):
         context = "\nresult: %s\ndecisions:\n%s" % (
             json.dumps({k: v for k, v in result.items() if k != "decisions"}), decisions)
         rospy.loginfo(context)
-        for key in ("success", "reason", "crossed"):
-            if rospy.has_param("~expect_" + key):
-                self.assertEqual(result[key], rospy.get_param("~expect_" + key), key + context)
+        expect = {k: rospy.get_param("~expect_" + k) for k in ("success", "reason", "crossed")
+                  if rospy.has_param("~expect_" + k)}
+        expect_decisions = rospy.get_param("~expect_decisions", [])
+        if action == "restart" and healthy_at > hover_end - margin:
+            if healthy_at < hover_end + margin and result["success"]:
+                pass  # at the edge: resuming is right too
+            else:  # too late to resume: the policy lands
+                expect = {"success": False, "reason": "module_unhealthy", "crossed": False}
+                expect_decisions = ["the process monitor reports " + module, "landing"]
+            context += "\n(%s healthy again at t = %.3f s, the hover ended at t = %.3f s)" % (module, healthy_at, hover_end)
+        for key, value in expect.items():
+            self.assertEqual(result[key], value, key + context)
         self.assertLessEqual(result["collisions"], rospy.get_param("~max_collisions", 0), "collisions" + context)
-        for text in rospy.get_param("~expect_decisions", []):
+        for text in expect_decisions:
             self.assertTrue(any(text in d["text"] for d in result["decisions"]), "no decision says %r%s" % (text, context))
 
 
