@@ -11,8 +11,9 @@ imu_delay: 0.025        # s: the attitude and IMU of navdata, on arrival
 velocity_delay: 0.065   # s: 25 ms of link plus 40 ms of the on-board velocity's own lag
 altitude_delay: 0.025   # s: the ultrasound, in the same navdata packet as the attitude
 pose_delay: 0.100       # s: 25 ms plus the video's 75 ms after the attitude
-pose_time_sigma: 0.020  # s: the video's delay varies (40-500 ms seen); the pose's moment is known
-                        # to about this once pose_delay is taken off (assumed for the usual case)
+pose_time_sigma: 0.050  # s: the video's delay varies (tum_ardrone: 75 ms usual, 40-500 ms seen), and
+                        # the driver stamps on arrival: the pose's moment is known to about this
+                        # once pose_delay is taken off (the usual spread; the long tail is gated)
 # A real camera's calibration is never exact: a careful checkerboard calibration of a 640x360
 # camera leaves its principal point a few pixels off (about 0.5 deg) and its focal length about
 # 1 % off, and the camera's mount in the hull is known to about 0.5 deg. Those errors are the
