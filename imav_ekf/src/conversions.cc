@@ -93,6 +93,7 @@ imav_msgs::FilterStatus ToStatus(const Ekf& ekf, double now, double last_frame_s
   s.dropped_too_old = c.dropped_too_old;
   s.resets = c.resets;
   s.imu_glitches = c.imu_glitches;
+  s.imu_spikes = c.imu_spikes;
   if (ekf.state() == FilterState::kRunning) {
     const Estimate e = ekf.estimate();
     s.gyro_noise_scale = e.gyro_noise_scale;

@@ -73,7 +73,7 @@ InputReport Ekf::AddImu(const ImuSample& sample) {
   if (step > 0.0 && step <= params_.health.max_imu_step) {
     if (candidate_) ++counters_.imu_glitches;  // the held sample was a lone glitch
     candidate_.reset();
-    return AcceptImu(sample);
+    return AcceptImu(Despike(sample));
   }
   // A stamp out of the steady sequence. A duplicate or a small step back is refused at once. Any
   // other (far ahead, or far back) is held: the next sample decides whether it was a lone glitch
@@ -226,6 +226,33 @@ InputReport Ekf::AddMeasurement(Stored m) {
 
 // The second difference of the samples (noise: see ImuNoise::adaptive), a running mean over
 // adapt_time seconds, per axis.
+ImuSample Ekf::Despike(const ImuSample& sample) {
+  const ImuNoise& n = params_.imu;
+  const ImuSample& last = imu_.back();
+  const auto jumps = [&](const ImuSample& a, const ImuSample& b) {
+    return (a.gyro - b.gyro).cwiseAbs().maxCoeff() > n.spike_gyro ||
+           (a.accel - b.accel).cwiseAbs().maxCoeff() > n.spike_accel;
+  };
+  if (!jumps(sample, last)) {
+    spiked_.clear();
+    return sample;
+  }
+  // Replaced samples in a row that agree among themselves: the signal has stepped, take it.
+  if (!spiked_.empty() && !jumps(sample, spiked_.back())) {
+    spiked_.push_back(sample);
+    if (static_cast<int>(spiked_.size()) >= n.spike_run) {
+      spiked_.clear();
+      return sample;
+    }
+  } else {
+    spiked_.assign(1, sample);
+  }
+  ++counters_.imu_spikes;
+  ImuSample held = last;
+  held.t = sample.t;
+  return held;
+}
+
 void Ekf::TrackNoise(const ImuSample& sample) {
   NoiseTracker& k = tracker_;
   if (k.last.size() == 2) {
@@ -428,6 +455,7 @@ void Ekf::GoLost(const std::string& why) {
 void Ekf::Restart(const std::string& why) {
   const uint32_t resets = counters_.resets + 1;
   candidate_.reset();
+  spiked_.clear();
   nodes_.clear();
   imu_.clear();
   imu_noise_.clear();

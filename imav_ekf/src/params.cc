@@ -69,6 +69,9 @@ std::string Validate(const FilterParams& p) {
   Require(e, NonNegative(p.pose.gap_distrust_s), "pose_gap_distrust_s", p.pose.gap_distrust_s, ">= 0");
   Require(e, Positive(p.imu.min_scale) && p.imu.min_scale <= 1.0, "imu_min_scale", p.imu.min_scale, "in (0, 1]");
   Require(e, std::isfinite(p.imu.max_scale) && p.imu.max_scale >= 1.0, "imu_max_scale", p.imu.max_scale, ">= 1");
+  Require(e, Positive(p.imu.spike_gyro), "imu_spike_gyro", p.imu.spike_gyro, "> 0");
+  Require(e, Positive(p.imu.spike_accel), "imu_spike_accel", p.imu.spike_accel, "> 0");
+  Require(e, p.imu.spike_run >= 1, "imu_spike_run", p.imu.spike_run, ">= 1");
   const double delays[] = {p.delays.imu, p.delays.pose, p.delays.velocity, p.delays.altitude};
   const char* names[] = {"imu_delay", "pose_delay", "velocity_delay", "altitude_delay"};
   for (int i = 0; i < 4; ++i) {

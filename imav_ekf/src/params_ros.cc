@@ -33,6 +33,9 @@ std::string ReadFilterParams(ParamReader* r, FilterParams* p) {
   r->Get("imu_adapt_time", &p->imu.adapt_time);
   r->Get("imu_min_scale", &p->imu.min_scale);
   r->Get("imu_max_scale", &p->imu.max_scale);
+  r->Get("imu_spike_gyro", &p->imu.spike_gyro);
+  r->Get("imu_spike_accel", &p->imu.spike_accel);
+  r->Get("imu_spike_run", &p->imu.spike_run);
   r->Get("init_at_rest_window", &p->init.at_rest_window);
   r->Get("init_at_rest_accel_tolerance", &p->init.at_rest_accel_tolerance);
   r->Get("init_at_rest_gyro_max", &p->init.at_rest_gyro_max);

@@ -332,6 +332,52 @@ TEST_F(BadInput, ALoneImuStampGlitchIsDroppedAndTheFilterGoesOn) {
   }
 }
 
+// IMU spikes (the simulator's fault: 4 rad/s and 30 m/s^2 on one axis of one sample) are not
+// integrated: with one every 100 samples the estimate stays within a centimetre of the clean run's,
+// where integrating one spike alone moves the velocity by 30 m/s^2 over the sample's period.
+TEST_F(BadInput, ImuSpikesAreHeldAndCounted) {
+  Ekf clean{test::MatchingParams(test::SensorConfig{})};
+  Ekf spiked{test::MatchingParams(test::SensorConfig{})};
+  const test::Run run = test::MakeRun(4.0, cfg_, 14);
+  size_t imu_count = 0;
+  uint32_t sent = 0;
+  for (const test::Event& e : run.events) {
+    test::Feed(clean, e);
+    if (e.kind == test::Event::kImu && ++imu_count % 100 == 50) {
+      ImuSample bad = e.imu;
+      bad.gyro[imu_count % 3] += 4.0;
+      bad.accel[(imu_count + 1) % 3] += 30.0;
+      EXPECT_NE(spiked.AddImu(bad).result, InputResult::kRefused);
+      ++sent;
+    } else {
+      test::Feed(spiked, e);
+    }
+  }
+  ASSERT_GT(sent, 5u);
+  EXPECT_EQ(spiked.state(), FilterState::kRunning);
+  EXPECT_EQ(spiked.counters().imu_spikes, sent);
+  EXPECT_EQ(clean.counters().imu_spikes, 0u);  // the synthetic flight's own samples never trip it
+  const Estimate a = clean.estimate(), b = spiked.estimate();
+  EXPECT_LT((a.x.p - b.x.p).norm(), 0.01);
+  EXPECT_LT((a.x.v - b.x.v).norm(), 0.01);
+}
+
+// A real step (a hard knock that stays) is taken once spike_run samples agree with each other.
+TEST_F(BadInput, AStepInTheImuIsTakenAfterItsRun) {
+  const Estimate start = ekf_.estimate();
+  const Eigen::Vector3d level = start.x.q.conjugate() * Eigen::Vector3d(0, 0, 9.81);
+  ImuSample s{start.t, Eigen::Vector3d::Zero(), level};
+  const double dt = 0.005;
+  const uint32_t before = ekf_.counters().imu_spikes;
+  for (int k = 1; k <= 5; ++k) {
+    s.t = start.t + k * dt;
+    s.gyro = Eigen::Vector3d(0.0, 0.0, 3.0);  // from here on: turning at 3 rad/s
+    ekf_.AddImu(s);
+  }
+  EXPECT_EQ(ekf_.counters().imu_spikes - before, 1u);  // the first alone was held, the second confirmed
+  EXPECT_EQ(ekf_.state(), FilterState::kRunning);
+}
+
 // A real gap in the IMU (a navdata dropout): the first sample after it is held, the next confirms
 // it, and the filter propagates across the gap and runs on.
 TEST_F(BadInput, ARealImuGapIsPropagatedAcross) {

@@ -84,6 +84,7 @@ struct FilterCounters {
   uint32_t queue_full = 0;
   uint32_t resets = 0;  // LOST transitions and time-jump restarts
   uint32_t imu_glitches = 0;  // IMU samples whose stamp left the sequence alone, dropped
+  uint32_t imu_spikes = 0;    // IMU samples whose values jumped alone: their predecessor's used
 };
 
 struct Estimate {
@@ -155,6 +156,8 @@ class Ekf {
   std::deque<ImuSample> imu_;          // raw IMU of the history, in every state
   std::deque<NoiseScale> imu_noise_;   // the noise scales at each sample of imu_
   std::optional<ImuSample> candidate_; // an IMU sample out of the sequence, held for the next one
+  ImuSample Despike(const ImuSample& sample);  // ImuNoise::spike_*
+  std::deque<ImuSample> spiked_;       // the raw samples replaced in a row (a run of them is a step)
   // The running estimate of the IMU's per-sample noise variances (TrackNoise).
   struct NoiseTracker {
     std::deque<ImuSample> last;        // the two samples before

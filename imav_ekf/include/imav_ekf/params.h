@@ -30,6 +30,15 @@ struct ImuNoise {
   double adapt_time = 2.0;                   // s
   double min_scale = 0.25;                   // variance scale: half to twice the densities above
   double max_scale = 4.0;
+  // A spike (one sample whose rate or specific force jumps from its predecessor by more than any
+  // flight can, a glitch of the sensor or its link) is not integrated: the sample takes its
+  // predecessor's values and is counted. Thresholds from the airframe: a quadrotor of this class
+  // turns at up to ~30 rad/s^2, 0.6 rad/s between 50 Hz samples, and its thrust changes by well
+  // under 1 g in 20 ms. spike_run samples in a row that agree with each other and not with the
+  // held value are a real step (a collision, a hard manoeuvre) and are taken from then on.
+  double spike_gyro = 2.0;    // rad/s, on any axis, between consecutive samples
+  double spike_accel = 15.0;  // m/s^2
+  int spike_run = 2;
 };
 
 struct InitParams {

@@ -16,6 +16,7 @@ uint32 velocity_rejected
 uint32 dropped_too_old
 uint32 resets
 uint32 imu_glitches          # IMU samples whose stamp left the sequence alone: dropped
+uint32 imu_spikes            # IMU samples whose values jumped alone: their predecessor's used
 float64 last_pose_nis
 float64 last_altitude_nis
 float64 last_velocity_nis
