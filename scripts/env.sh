@@ -16,6 +16,9 @@ export ROS_MASTER_URI=${ROS_MASTER_URI:-http://localhost:11311}
 export GALLIUM_DRIVER=llvmpipe
 export LP_NATIVE_VECTOR_WIDTH=256
 export ROS_PYTHON_VERSION=3
+# roslaunch's own lines (ROS_MASTER_URI, process starts) reach a log file as they happen, not when
+# Python's buffer fills: the tests read them from mission.log while the stack runs.
+export PYTHONUNBUFFERED=1
 
 imav_source_devel() {
   if [ ! -f "$IMAV_BUILD/devel/setup.bash" ]; then

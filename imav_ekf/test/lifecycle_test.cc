@@ -371,7 +371,7 @@ TEST_F(BadInput, AStepInTheImuIsTakenAfterItsRun) {
   const uint32_t before = ekf_.counters().imu_spikes;
   for (int k = 1; k <= 5; ++k) {
     s.t = start.t + k * dt;
-    s.gyro = Eigen::Vector3d(0.0, 0.0, 3.0);  // from here on: turning at 3 rad/s
+    s.gyro = Eigen::Vector3d(0.0, 0.0, 10.0);  // from here on: a knock that leaves it turning at 10 rad/s
     ekf_.AddImu(s);
   }
   EXPECT_EQ(ekf_.counters().imu_spikes - before, 1u);  // the first alone was held, the second confirmed

@@ -26,19 +26,32 @@ import unittest
 
 import rospy
 import rostest
-from imav_msgs.msg import MissionState, ModuleHealth, StackHealth
+from imav_msgs.msg import MissionState, ModuleAlive, ModuleHealth, StackHealth
 from std_srvs.srv import Trigger
 
 
 class ModuleCheck(unittest.TestCase):
     def setUp(self):
         self.health = []  # (stamp, {module: (level, message)})
+        self.alive = []   # (stamp, module, state)
         self.done = False
         rospy.Subscriber("modules/health", StackHealth, self.on_health, queue_size=100)
+        rospy.Subscriber("modules/alive", ModuleAlive, self.on_alive, queue_size=1000)
         rospy.Subscriber("mission/state", MissionState, self.on_state, queue_size=10)
 
     def on_health(self, msg):
         self.health.append((msg.header.stamp.to_sec(), {m.module: (m.level, m.message) for m in msg.modules}))
+
+    def on_alive(self, msg):
+        self.alive.append((msg.header.stamp.to_sec(), "/" + msg.module.lstrip("/"), msg.state))
+
+    def stopped_at(self, module, since):
+        """The stamp of the module's first STOPPED alive signal from `since` on: a module says its
+        change of state at once, so this is the moment it stopped, in the stack's clock."""
+        for stamp, m, state in self.alive:
+            if m == module and state == ModuleAlive.STOPPED and stamp >= since - 1e-9:
+                return stamp
+        return None
 
     def on_state(self, msg):
         if msg.state == "done":
@@ -72,8 +85,12 @@ class ModuleCheck(unittest.TestCase):
         if action in ("stop", "restart"):
             stop_at = rospy.get_param("~stop_at_s", 6.0)
             self.wait(lambda: rospy.get_time() >= stop_at, 120.0, "sim time %.1f s" % stop_at)
-            acted = rospy.get_time()
+            # The service call runs on the wall clock while the simulation runs several times faster:
+            # the flag's delay counts from the moment the module says it stopped.
+            asked = rospy.get_time()
             self.call(module + "/stop")
+            self.wait(lambda: self.stopped_at(module, asked) is not None, 30.0, "%s's STOPPED alive signal" % module)
+            acted = self.stopped_at(module, asked)
         elif action == "fault":
             acted = rospy.get_param("~fault_at_s")
         else:

@@ -32,12 +32,14 @@ struct ImuNoise {
   double max_scale = 4.0;
   // A spike (one sample whose rate or specific force jumps from its predecessor by more than any
   // flight can, a glitch of the sensor or its link) is not integrated: the sample takes its
-  // predecessor's values and is counted. Thresholds from the airframe: a quadrotor of this class
-  // turns at up to ~30 rad/s^2, 0.6 rad/s between 50 Hz samples, and its thrust changes by well
-  // under 1 g in 20 ms. spike_run samples in a row that agree with each other and not with the
-  // held value are a real step (a collision, a hard manoeuvre) and are taken from then on.
-  double spike_gyro = 2.0;    // rad/s, on any axis, between consecutive samples
-  double spike_accel = 15.0;  // m/s^2
+  // predecessor's values and is counted. The thresholds lie above what rotors can do between two
+  // samples (5-20 ms): a jump of 8 rad/s is 400 rad/s^2 or more, and one of 2.5 g in specific force
+  // is an impact or a glitch. Lower ones held real steps of a hard brake (3-5 rad/s in 5 ms in the
+  // simulator's manoeuvres), and the held samples' error lost the filter. spike_run samples in a
+  // row that agree with each other and not with the held value are a real step (a touch-down, a
+  // knock) and are taken from then on.
+  double spike_gyro = 8.0;    // rad/s, on any axis, between consecutive samples
+  double spike_accel = 25.0;  // m/s^2
   int spike_run = 2;
 };
 
