@@ -8,6 +8,7 @@ import os
 import sys
 
 from .bagdata import read_bag
+from .cli import _positive
 from .errors import InputError
 from .names import Names
 from .nees import MonteCarlo, flight_nees
@@ -20,16 +21,6 @@ def _fraction(text):
         raise argparse.ArgumentTypeError(f"'{text}' is not a number")
     if not (math.isfinite(v) and 0.0 <= v <= 1.0):
         raise argparse.ArgumentTypeError(f"'{text}' must lie in [0, 1]")
-    return v
-
-
-def _positive(text):
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a number")
-    if not (math.isfinite(v) and v > 0):
-        raise argparse.ArgumentTypeError(f"'{text}' must be a positive number")
     return v
 
 
