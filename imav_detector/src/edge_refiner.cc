@@ -268,11 +268,11 @@ FrameColours EstimateColours(const cv::Mat& binned, const BlobRuns& blobs, int l
 
 namespace {
 
-// The first crossing, from outside (f[0], t = +radius) inwards, of the level half-way between
-// the outside's and the inside's mean (three samples each), on samples one pixel apart; refined
-// with one more sample half a pixel finer. False without a clean step of at least `min_contrast`.
 // The first crossing, from outside (f[0], t = +radius) inwards, of the level half-way between the
-// outside (the mean of the three outermost samples) and `hi`, the band's level.
+// outside (the mean of the three outermost samples) and `hi`, the band's level, on samples one
+// pixel apart; refined with one more sample half a pixel finer. False without a clean step of at
+// least `min_contrast`. The edge's blur from its slope: a Gaussian step of height h has slope
+// h / (sqrt(2 pi) sigma).
 template <typename Sampler>
 bool CrossingToLevel(const float* f, int radius, float hi, float min_contrast, Sampler&& at, double* t_edge, double* blur) {
   const int len = 2 * radius + 1;
@@ -301,33 +301,12 @@ bool CrossingToLevel(const float* f, int radius, float hi, float min_contrast, S
   return true;
 }
 
+// The same with the inside's level the mean of the three innermost samples.
 template <typename Sampler>
-bool CrossingOnProfile(float* f, int radius, float min_contrast, Sampler&& at, double* t_edge, double* blur) {
+bool CrossingOnProfile(const float* f, int radius, float min_contrast, Sampler&& at, double* t_edge, double* blur) {
   const int len = 2 * radius + 1;
-  const float lo = (f[0] + f[1] + f[2]) / 3.0f, hi = (f[len - 1] + f[len - 2] + f[len - 3]) / 3.0f;
-  if (hi - lo < min_contrast) return false;
-  const float mid = 0.5f * (lo + hi);
-  int cross = -1;
-  for (int i = 1; i < len; ++i) {
-    if (f[i] >= mid) {
-      cross = i;
-      break;
-    }
-  }
-  if (cross < 1) return false;
-  // A clean step: the next sample inside stays up, the one before the last outside stays down.
-  if ((cross + 1 < len && f[cross + 1] < mid) || (cross >= 2 && f[cross - 2] >= mid)) return false;
-  const double t_out = radius - (cross - 1);
-  const float half = at(t_out - 0.5);
-  if (half >= mid) {
-    *t_edge = t_out - 0.5 * (mid - f[cross - 1]) / std::max(1e-9f, half - f[cross - 1]);
-  } else {
-    *t_edge = t_out - 0.5 - 0.5 * (mid - half) / std::max(1e-9f, f[cross] - half);
-  }
-  // The edge's blur from its slope: a Gaussian step of height h has slope h / (sqrt(2 pi) sigma).
-  const double slope = std::max(1e-9, static_cast<double>(f[cross] - f[cross - 1]));
-  *blur = (hi - lo) / (2.5066 * slope);
-  return true;
+  const float hi = (f[len - 1] + f[len - 2] + f[len - 3]) / 3.0f;
+  return CrossingToLevel(f, radius, hi, min_contrast, at, t_edge, blur);
 }
 
 }  // namespace
