@@ -17,8 +17,15 @@ pose_time_sigma: 0.050  # s: the video's delay varies (tum_ardrone: 75 ms usual,
 # A real camera's calibration is never exact: a careful checkerboard calibration of a 640x360
 # camera leaves its principal point a few pixels off (about 0.5 deg) and its focal length about
 # 1 % off, and the camera's mount in the hull is known to about 0.5 deg. Those errors are the
-# same in every frame, so the corners' own noise (which the PnP covariance carries) does not
-# cover them; the poses carry them as a floor: about 1 deg of attitude (uniform within 1 deg:
-# 0.6 deg one sigma, 0.01 rad) and, from 3 to 8 m, 3 to 14 cm of position (0.06 m).
-pose_position_sigma_floor: 0.06    # m (the filter's default 0.02 assumes an exact calibration)
-pose_orientation_sigma_floor: 0.01 # rad (default 0.005)
+# same from frame to frame, changing only as the view does, so they do not average out over the
+# frames as the corners' own noise (which the PnP covariance carries) does: they are the poses'
+# correlated error (params.h), about 1 deg of attitude (uniform within 1 deg: 0.6 deg one sigma,
+# 0.01 rad) and, from 3 to 8 m, 3 to 14 cm of position (0.06 m), changing over about a second of
+# flight (at 0.5 m/s, 3-8 m from the house, the view turns by a few degrees a second).
+pose_position_sigma_correlated: 0.06    # m
+pose_orientation_sigma_correlated: 0.01 # rad
+pose_correlation_time: 1.0              # s
+# The corners' white noise as the PnP covariance carries it, raised for what it leaves out (the
+# codec's blocks, the rolling shutter's skew at speed): floors above the filter's defaults.
+pose_position_sigma_floor: 0.03    # m (default 0.02)
+pose_orientation_sigma_floor: 0.005 # rad (default 0.005)

@@ -279,12 +279,14 @@ Ekf::Node Ekf::Step(const Node& from, const ImuSample& to, const NoiseScale& sca
   ImuNoise noise = params_.imu;
   noise.gyro_noise_density *= std::sqrt(scale.gyro);
   noise.accel_noise_density *= std::sqrt(scale.accel);
+  const PoseOffsetModel offset{params_.pose.position_sigma_correlated, params_.pose.orientation_sigma_correlated,
+                               params_.pose.correlation_time};
   ImuSample at = from.imu;
   auto it = std::upper_bound(measurements_.begin(), measurements_.end(), from.imu.t,
                              [](double stamp, const Stored& s) { return stamp < s.t; });
   for (; it != measurements_.end() && it->t <= to.t; ++it) {
     const ImuSample there = Interpolate(from.imu, to, it->t);
-    Propagate(n.x, n.P, at, there, noise, params_.velocity.bias_random_walk, params_.gravity);
+    Propagate(n.x, n.P, at, there, noise, params_.velocity.bias_random_walk, params_.gravity, offset);
     at = there;
     const UpdateOutcome out = Apply(*it, n.x, n.P, there.gyro - n.x.bg);
     const int k = static_cast<int>(it->kind);
@@ -304,7 +306,7 @@ Ekf::Node Ekf::Step(const Node& from, const ImuSample& to, const NoiseScale& sca
       n.stats.consecutive_pose_rejections = out.accepted ? 0 : n.stats.consecutive_pose_rejections + 1;
     }
   }
-  Propagate(n.x, n.P, at, to, noise, params_.velocity.bias_random_walk, params_.gravity);
+  Propagate(n.x, n.P, at, to, noise, params_.velocity.bias_random_walk, params_.gravity, offset);
   return n;
 }
 
@@ -340,7 +342,16 @@ bool Ekf::TryInitialise(std::string* message) {
   n.x.p = m.p;
   n.P.setZero();
   const Matrix6d R = PoseNoise(m, params_.pose);
-  n.P.block<3, 3>(kP, kP) = R.block<3, 3>(0, 0);
+  // The pose is p + op with the offset op unknown (its prior: zero, of its stationary sigma): p
+  // carries the pose's noise and the offset's, and is anti-correlated with op. Likewise for the
+  // attitude and oq below.
+  const double op2 = params_.pose.position_sigma_correlated * params_.pose.position_sigma_correlated;
+  const double oq2 = params_.pose.orientation_sigma_correlated * params_.pose.orientation_sigma_correlated;
+  n.P.block<3, 3>(kP, kP) = R.block<3, 3>(0, 0) + op2 * Eigen::Matrix3d::Identity();
+  n.P.block<3, 3>(kOp, kOp) = op2 * Eigen::Matrix3d::Identity();
+  n.P.block<3, 3>(kP, kOp) = -op2 * Eigen::Matrix3d::Identity();
+  n.P.block<3, 3>(kOp, kP) = -op2 * Eigen::Matrix3d::Identity();
+  n.P.block<3, 3>(kOq, kOq) = oq2 * Eigen::Matrix3d::Identity();
   if (have_kept_biases_) {
     n.x.bg = kept_biases_.bg;
     n.x.ba = kept_biases_.ba;
@@ -368,13 +379,18 @@ bool Ekf::TryInitialise(std::string* message) {
   if (at_rest) {
     n.x.q = LevelledAttitude(f - n.x.ba, YawOf(m.q));
     const double tilt2 = params_.init.tilt_sigma * params_.init.tilt_sigma;
-    n.P.block<3, 3>(kTh, kTh).diagonal() << tilt2, tilt2, R(5, 5);  // body ~ world axes when level
+    n.P.block<3, 3>(kTh, kTh).diagonal() << tilt2, tilt2, R(5, 5) + oq2;  // body ~ world axes when level
+    // Yaw from the pose: true = Exp(-oq) q_m, so dtheta_z ~ -oq_z (body z ~ world z when level).
+    n.P(kTh + 2, kOq + 2) = n.P(kOq + 2, kTh + 2) = -oq2;
     v_sigma = params_.init.velocity_sigma_at_rest;
     how = "roll/pitch from the accelerometer at rest, position and yaw from the pose";
   } else {
     n.x.q = m.q;
     const Eigen::Matrix3d Rt = m.q.toRotationMatrix().transpose();
-    n.P.block<3, 3>(kTh, kTh) = Rt * R.block<3, 3>(3, 3) * Rt.transpose();  // world axes -> body axes
+    // world axes -> body axes; the true attitude Exp(-oq) q_m = q_m Exp(-R^T oq): dtheta ~ -R^T oq.
+    n.P.block<3, 3>(kTh, kTh) = Rt * (R.block<3, 3>(3, 3) + oq2 * Eigen::Matrix3d::Identity()) * Rt.transpose();
+    n.P.block<3, 3>(kTh, kOq) = -oq2 * Rt;
+    n.P.block<3, 3>(kOq, kTh) = -oq2 * Rt.transpose();
     how = "position and attitude from the pose (not at rest)";
     if (on_board) {
       // v_measured = R^T v + bias + noise: the velocity from it, as uncertain as noise and bias.

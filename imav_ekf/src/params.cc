@@ -66,6 +66,11 @@ std::string Validate(const FilterParams& p) {
   Require(e, Positive(p.imu.adapt_time), "imu_adapt_time", p.imu.adapt_time, "> 0");
   Require(e, NonNegative(p.pose.time_sigma), "pose_time_sigma", p.pose.time_sigma, ">= 0");
   Require(e, Positive(p.pose.gap_s), "pose_gap_s", p.pose.gap_s, "> 0");
+  Require(e, NonNegative(p.pose.position_sigma_correlated), "pose_position_sigma_correlated",
+          p.pose.position_sigma_correlated, ">= 0");
+  Require(e, NonNegative(p.pose.orientation_sigma_correlated), "pose_orientation_sigma_correlated",
+          p.pose.orientation_sigma_correlated, ">= 0");
+  Require(e, Positive(p.pose.correlation_time), "pose_correlation_time", p.pose.correlation_time, "> 0");
   Require(e, NonNegative(p.pose.gap_distrust_s), "pose_gap_distrust_s", p.pose.gap_distrust_s, ">= 0");
   Require(e, Positive(p.imu.min_scale) && p.imu.min_scale <= 1.0, "imu_min_scale", p.imu.min_scale, "in (0, 1]");
   Require(e, std::isfinite(p.imu.max_scale) && p.imu.max_scale >= 1.0, "imu_max_scale", p.imu.max_scale, ">= 1");

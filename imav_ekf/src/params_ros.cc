@@ -69,6 +69,9 @@ std::string ReadFilterParams(ParamReader* r, FilterParams* p) {
   r->Get("imu_delay", &p->delays.imu);
   r->Get("pose_delay", &p->delays.pose);
   r->Get("pose_time_sigma", &p->pose.time_sigma);
+  r->Get("pose_position_sigma_correlated", &p->pose.position_sigma_correlated);
+  r->Get("pose_orientation_sigma_correlated", &p->pose.orientation_sigma_correlated);
+  r->Get("pose_correlation_time", &p->pose.correlation_time);
   r->Get("pose_gap_s", &p->pose.gap_s);
   r->Get("pose_gap_distrust_s", &p->pose.gap_distrust_s);
   r->Get("velocity_delay", &p->delays.velocity);

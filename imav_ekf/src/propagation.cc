@@ -1,5 +1,7 @@
 #include "imav_ekf/propagation.h"
 
+#include <cmath>
+
 #include "imav_common/so3.h"
 
 namespace imav::ekf {
@@ -16,7 +18,7 @@ ImuSample Interpolate(const ImuSample& a, const ImuSample& b, double t) {
 }
 
 void Propagate(NominalState& x, ErrorCov& P, const ImuSample& a, const ImuSample& b, const ImuNoise& noise,
-               double velocity_bias_random_walk, double gravity) {
+               double velocity_bias_random_walk, double gravity, const PoseOffsetModel& offset) {
   const double dt = b.t - a.t;
   if (!(dt > 0.0)) return;
   const Eigen::Vector3d w = 0.5 * (a.gyro + b.gyro) - x.bg;
@@ -33,6 +35,9 @@ void Propagate(NominalState& x, ErrorCov& P, const ImuSample& a, const ImuSample
   x.p += x.v * dt + (a0 / 3.0 + a1 / 6.0) * (dt * dt);
   x.v += 0.5 * (a0 + a1) * dt;
   x.q = q1;
+  const double decay = std::exp(-dt / offset.correlation_time);
+  x.op *= decay;
+  x.oq *= decay;
 
   // F = I + sparse 3x3 blocks; P <- F P F^T block by block (about a fifth of the dense cost).
   const Eigen::Matrix3d Rm = 0.5 * (R0 + R1);
@@ -50,6 +55,7 @@ void Propagate(NominalState& x, ErrorCov& P, const ImuSample& a, const ImuSample
   A.block<3, N>(kV, 0) = P.block<3, N>(kV, 0) + F_vth * P.block<3, N>(kTh, 0) + F_vba * P.block<3, N>(kBa, 0);
   A.block<3, N>(kTh, 0) = F_thth * P.block<3, N>(kTh, 0) - dt * P.block<3, N>(kBg, 0);
   A.block<9, N>(kBg, 0) = P.block<9, N>(kBg, 0);  // the three biases: random walks
+  A.block<6, N>(kOp, 0) = decay * P.block<6, N>(kOp, 0);  // the offsets: Gauss-Markov
 
   // P = A F^T
   P.block<N, 3>(0, kP) = A.block<N, 3>(0, kP) + dt * A.block<N, 3>(0, kV) + A.block<N, 3>(0, kTh) * F_pth.transpose() +
@@ -58,6 +64,7 @@ void Propagate(NominalState& x, ErrorCov& P, const ImuSample& a, const ImuSample
       A.block<N, 3>(0, kV) + A.block<N, 3>(0, kTh) * F_vth.transpose() + A.block<N, 3>(0, kBa) * F_vba.transpose();
   P.block<N, 3>(0, kTh) = A.block<N, 3>(0, kTh) * F_thth.transpose() - dt * A.block<N, 3>(0, kBg);
   P.block<N, 9>(0, kBg) = A.block<N, 9>(0, kBg);
+  P.block<N, 6>(0, kOp) = decay * A.block<N, 6>(0, kOp);
 
   // Process noise: white accelerometer noise integrated into v (and p), gyro noise into theta,
   // random walks into the biases.
@@ -66,6 +73,9 @@ void Propagate(NominalState& x, ErrorCov& P, const ImuSample& a, const ImuSample
   const double qbg = noise.gyro_bias_random_walk * noise.gyro_bias_random_walk;
   const double qba = noise.accel_bias_random_walk * noise.accel_bias_random_walk;
   const double qbv = velocity_bias_random_walk * velocity_bias_random_walk;
+  const double kept = 1.0 - decay * decay;
+  const double qop = offset.position_sigma * offset.position_sigma * kept;
+  const double qoq = offset.orientation_sigma * offset.orientation_sigma * kept;
   for (int i = 0; i < 3; ++i) {
     P(kP + i, kP + i) += qa * dt * dt * dt / 3.0;
     P(kP + i, kV + i) += qa * dt * dt / 2.0;
@@ -75,6 +85,8 @@ void Propagate(NominalState& x, ErrorCov& P, const ImuSample& a, const ImuSample
     P(kBg + i, kBg + i) += qbg * dt;
     P(kBa + i, kBa + i) += qba * dt;
     P(kBv + i, kBv + i) += qbv * dt;
+    P(kOp + i, kOp + i) += qop;
+    P(kOq + i, kOq + i) += qoq;
   }
   P = 0.5 * (P + P.transpose()).eval();
 }

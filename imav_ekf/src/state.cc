@@ -13,11 +13,13 @@ void InjectError(NominalState& x, const ErrorVec& dx) {
   x.bg += dx.segment<3>(kBg);
   x.ba += dx.segment<3>(kBa);
   x.bv += dx.segment<3>(kBv);
+  x.op += dx.segment<3>(kOp);
+  x.oq += dx.segment<3>(kOq);
 }
 
 bool IsFinite(const NominalState& x) {
   return x.p.allFinite() && x.v.allFinite() && x.q.coeffs().allFinite() && x.bg.allFinite() && x.ba.allFinite() &&
-         x.bv.allFinite();
+         x.bv.allFinite() && x.op.allFinite() && x.oq.allFinite();
 }
 
 double PositionSigmaMax(const ErrorCov& P) {

@@ -89,12 +89,17 @@ Matrix6d PoseNoise(const PoseMeasurement& m, const PoseInput& cfg) {
 
 Linearised<6> PoseModel(const NominalState& x, const PoseMeasurement& m) {
   Linearised<6> l;
-  l.r.head<3>() = m.p - x.p;
-  l.r.tail<3>() = LogQ(m.q * x.q.conjugate());
+  // The pose measures p + op and Exp(oq) q (the offsets: state.h).
+  l.r.head<3>() = m.p - (x.p + x.op);
+  const Eigen::Vector3d rq = LogQ(m.q * x.q.conjugate());
+  l.r.tail<3>() = rq - x.oq;
   l.H.setZero();
   l.H.block<3, 3>(0, kP).setIdentity();
-  // q Exp(dtheta) = Exp(R dtheta) q, so r_theta = Log(Exp(r) Exp(-R dtheta)) = r - Jr^-1(r) R dtheta.
-  l.H.block<3, 3>(3, kTh) = RightJacobianInverse(l.r.tail<3>()) * x.q.toRotationMatrix();
+  l.H.block<3, 3>(0, kOp).setIdentity();
+  // q Exp(dtheta) = Exp(R dtheta) q, so Log(q_m (q Exp(dtheta))^-1) = Log(Exp(rq) Exp(-R dtheta))
+  // = rq - Jr^-1(rq) R dtheta.
+  l.H.block<3, 3>(3, kTh) = RightJacobianInverse(rq) * x.q.toRotationMatrix();
+  l.H.block<3, 3>(3, kOq).setIdentity();
   return l;
 }
 

@@ -221,5 +221,55 @@ TEST(Consistency, BiasedVelocityDeadReckoningStaysWithinItsSigma) {
   EXPECT_LT(unbiased_end_inside, 0.5 * 2 * kBiasRuns);
 }
 
+// Poses sharing a calibration's error from frame to frame (a Gauss-Markov offset of 6 cm and 1 s,
+// three times their white noise): fused as independent, 30 poses a second average it away and the
+// filter believes its position to about 1 cm, overconfident; with the correlated term told, the
+// position NEES (3 DoF) averaged over the runs and the time after settling lies inside or below the
+// 95 % band of the runs' mean, and not far below it (the equivalent white noise is conservative for
+// spans near the correlation time, by at most a factor 2: not below half of the DoF).
+TEST(Consistency, CorrelatedPoseErrorIsNotAveragedAway) {
+  test::SensorConfig cfg;
+  cfg.pose_position_sigma = 0.02;
+  cfg.pose_position_correlated_sigma = 0.06;
+  cfg.pose_correlation_time = 1.0;
+  const FilterParams told = test::MatchingParams(cfg);
+  FilterParams naive = told;
+  naive.pose.position_sigma_correlated = 0.0;
+  constexpr int kCorrelatedRuns = 30;
+  constexpr double kSpan = 10.0;
+  double told_sum = 0.0, naive_sum = 0.0;
+  int count = 0, naive_count = 0, naive_lost = 0;
+  for (int run_index = 0; run_index < kCorrelatedRuns; ++run_index) {
+    const test::Run run = test::MakeRun(kSpan, cfg, 3000 + run_index);
+    const FilterParams* both[] = {&told, &naive};
+    for (const FilterParams* params : both) {
+      Ekf ekf(*params);
+      int slot = 0;
+      test::Drive(ekf, run, [&](const test::Truth& truth, const Ekf& f) {
+        if (truth.t - run.truth.front().t < kSettle || slot++ % 20 != 0) return;  // 10 Hz after settling
+        if (f.state() != FilterState::kRunning) {
+          if (params == &told) ADD_FAILURE() << "run " << run_index << ": " << f.state_reason();
+          naive_lost += params == &naive;
+          return;
+        }
+        const Estimate e = f.estimate();
+        const Eigen::Vector3d err = e.x.p - truth.x.p;
+        const double nees = err.dot(e.P.block<3, 3>(kP, kP).ldlt().solve(err));
+        (params == &told ? told_sum : naive_sum) += nees;
+        (params == &told ? count : naive_count) += 1;
+      });
+    }
+  }
+  ASSERT_GT(count, 0);
+  const double told_mean = told_sum / count, naive_mean = naive_count ? naive_sum / naive_count : 0.0;
+  // The band of the mean of kCorrelatedRuns independent values (instants of one run are not).
+  const double hi = test::ChiSquareQuantile(0.975, kCorrelatedRuns * 3) / kCorrelatedRuns;
+  std::printf("correlated pose error: position NEES %.3f told, %.3f fused as white (upper 95 %% bound %.3f); "
+              "fused as white, %d of %d instants lost\n", told_mean, naive_mean, hi, naive_lost, naive_lost + naive_count);
+  EXPECT_LE(told_mean, hi);
+  EXPECT_GE(told_mean, 1.5);
+  EXPECT_GT(naive_mean, hi);  // overconfident where it still runs
+}
+
 }  // namespace
 }  // namespace imav::ekf

@@ -437,9 +437,13 @@ TEST(Parameters, InvalidValuesAreRefusedByName) {
   FilterParams p;
   p.gravity = -9.81;
   p.altitude.max_range = 0.1;
+  p.pose.position_sigma_correlated = -0.06;
+  p.pose.correlation_time = 0.0;
   const std::string error = Validate(p);
   EXPECT_NE(error.find("gravity"), std::string::npos) << error;
   EXPECT_NE(error.find("altitude_max_range"), std::string::npos) << error;
+  EXPECT_NE(error.find("pose_position_sigma_correlated"), std::string::npos) << error;
+  EXPECT_NE(error.find("pose_correlation_time"), std::string::npos) << error;
   EXPECT_THROW(Ekf{p}, std::invalid_argument);
   EXPECT_TRUE(Validate(FilterParams{}).empty()) << Validate(FilterParams{});
 }

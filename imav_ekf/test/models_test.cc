@@ -1,6 +1,8 @@
 // Measurement models and the prediction against finite differences and the analytic trajectory.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "imav_common/so3.h"
 #include "imav_ekf/propagation.h"
 #include "imav_ekf/updates.h"
@@ -17,6 +19,8 @@ NominalState SomeState() {
   x.bg = Eigen::Vector3d(0.01, -0.02, 0.005);
   x.ba = Eigen::Vector3d(0.1, 0.05, -0.08);
   x.bv = Eigen::Vector3d(0.03, -0.01, 0.02);
+  x.op = Eigen::Vector3d(0.04, -0.05, 0.02);
+  x.oq = Eigen::Vector3d(-0.006, 0.008, 0.01);
   return x;
 }
 
@@ -116,15 +120,18 @@ TEST(Propagation, CovarianceTransitionMatchesPerturbedNominals) {
   x0.bg = Eigen::Vector3d(0.01, -0.02, 0.03);
   x0.ba = Eigen::Vector3d(0.1, -0.2, 0.05);
   x0.bv = Eigen::Vector3d(0.02, 0.01, -0.03);
+  x0.op = Eigen::Vector3d(0.05, -0.04, 0.03);
+  x0.oq = Eigen::Vector3d(0.01, -0.005, 0.008);
+  const PoseOffsetModel offset{1e-12, 1e-12, 0.5};  // decaying, next to no driving noise
   NominalState ref = x0;
   ErrorCov unused = ErrorCov::Zero();
-  Propagate(ref, unused, a, b, negligible, 0.0, 9.81);
+  Propagate(ref, unused, a, b, negligible, 0.0, 9.81, offset);
   const double eps = 1e-6;
   for (int i = 0; i < kErrorDim; ++i) {
     NominalState y = Perturbed(x0, i, eps);
     ErrorCov P = ErrorCov::Zero();
     P(i, i) = eps * eps;
-    Propagate(y, P, a, b, negligible, 0.0, 9.81);
+    Propagate(y, P, a, b, negligible, 0.0, 9.81, offset);
     ErrorVec d;
     d.segment<3>(kP) = y.p - ref.p;
     d.segment<3>(kV) = y.v - ref.v;
@@ -132,9 +139,41 @@ TEST(Propagation, CovarianceTransitionMatchesPerturbedNominals) {
     d.segment<3>(kBg) = y.bg - ref.bg;
     d.segment<3>(kBa) = y.ba - ref.ba;
     d.segment<3>(kBv) = y.bv - ref.bv;
+    d.segment<3>(kOp) = y.op - ref.op;
+    d.segment<3>(kOq) = y.oq - ref.oq;
     // First-order transition: agreement to a few percent of the propagated error (dt = 10 ms).
     const ErrorCov expected = d * d.transpose();
     EXPECT_LT((P - expected).norm(), 0.03 * expected.norm() + 1e-20) << "error-state " << i;
+  }
+}
+
+// The poses' offsets are first-order Gauss-Markov: the nominal decays by Exp(-dt / tau), and a
+// variance at the stationary sigma^2 stays there exactly, whatever the step (so a flight's length
+// never shrinks or grows what the filter allows for a calibration's error); one below rises to it.
+TEST(Propagation, PoseOffsetIsAStationaryGaussMarkovProcess) {
+  const PoseOffsetModel offset{0.06, 0.01, 1.5};
+  const test::Truth s0 = test::TrajectoryAt(2.0);
+  NominalState x = s0.x;
+  x.op = Eigen::Vector3d(0.1, -0.2, 0.3);
+  ErrorCov P = ErrorCov::Zero();
+  P.block<3, 3>(kOp, kOp) = Eigen::Matrix3d::Identity() * 0.06 * 0.06;
+  P.block<3, 3>(kOq, kOq) = Eigen::Matrix3d::Identity() * 0.01 * 0.01 * 0.25;
+  ImuSample a{s0.t, s0.omega_body, s0.force_body};
+  double t = s0.t;
+  for (const double dt : {0.005, 0.02, 0.3, 1.0}) {
+    t += dt;
+    const test::Truth s = test::TrajectoryAt(t);
+    const ImuSample b{s.t, s.omega_body, s.force_body};
+    Propagate(x, P, a, b, ImuNoise{}, 0.0, 9.81, offset);
+    a = b;
+  }
+  const double decay = std::exp(-(t - s0.t) / 1.5);
+  EXPECT_LT((x.op - decay * Eigen::Vector3d(0.1, -0.2, 0.3)).norm(), 1e-15);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(P(kOp + i, kOp + i), 0.06 * 0.06, 1e-15);
+    const double expected = 0.01 * 0.01 * (1.0 - 0.75 * decay * decay);  // 1/4 of sigma^2 at the start
+    EXPECT_NEAR(P(kOq + i, kOq + i), expected, 1e-15);
+    EXPECT_DOUBLE_EQ(P(kOp + i, kP + i), 0.0);  // no coupling to the motion
   }
 }
 

@@ -86,14 +86,19 @@ Run MakeRun(double duration, const SensorConfig& cfg, unsigned seed) {
   }
   const double t_end = t0 + n_imu * dt;
   std::uniform_real_distribution<double> delay(cfg.pose_delay_min, cfg.pose_delay_max);
+  std::mt19937_64 offset_rng(seed ^ 0x27d4eb2fu);
+  const double sc = cfg.pose_position_correlated_sigma;
+  const double phi = std::exp(-1.0 / (cfg.pose_rate * cfg.pose_correlation_time));
+  Eigen::Vector3d offset = sc > 0.0 ? Gaussian3(offset_rng, sc) : Eigen::Vector3d::Zero();  // stationary start
   for (int j = 1; t0 + j / cfg.pose_rate <= t_end; ++j) {
+    if (sc > 0.0) offset = phi * offset + Gaussian3(offset_rng, sc * std::sqrt(1.0 - phi * phi));
     const double t = t0 + j / cfg.pose_rate;
     const Truth truth = TrajectoryAt(t);
     Event e;
     e.kind = Event::kPose;
     e.arrival = t + delay(rng);
     e.pose.t = t;
-    e.pose.p = truth.x.p + Gaussian3(rng, cfg.pose_position_sigma);
+    e.pose.p = truth.x.p + offset + Gaussian3(rng, cfg.pose_position_sigma);
     e.pose.q = (ExpQ(Gaussian3(rng, cfg.pose_orientation_sigma)) * truth.x.q).normalized();
     e.pose.cov.setZero();
     e.pose.cov.diagonal() << Eigen::Vector3d::Constant(cfg.pose_position_sigma * cfg.pose_position_sigma),
@@ -156,6 +161,8 @@ FilterParams MatchingParams(const SensorConfig& cfg) {
   p.velocity.sigma = cfg.velocity_sigma;
   p.velocity.bias_random_walk = cfg.velocity_bias_random_walk;
   p.velocity.bias_sigma = cfg.velocity_bias_sigma;
+  p.pose.position_sigma_correlated = cfg.pose_position_correlated_sigma;
+  p.pose.correlation_time = cfg.pose_correlation_time;
   return p;
 }
 

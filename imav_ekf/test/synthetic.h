@@ -30,6 +30,11 @@ struct SensorConfig {
   double pose_delay_max = 0.10;
   double pose_position_sigma = 0.05;
   double pose_orientation_sigma = 0.02;
+  // An error the poses' positions share from frame to frame (a calibration's): a first-order
+  // Gauss-Markov offset of this stationary sigma and correlation time, from its own random stream,
+  // not in the poses' covariance; the filter is told both (MatchingParams).
+  double pose_position_correlated_sigma = 0.0;  // m, per axis
+  double pose_correlation_time = 1.0;           // s
   double altitude_rate = 25.0;   // 0 disables
   double altitude_sigma = 0.03;
   double velocity_rate = 15.0;   // 0 disables

@@ -64,6 +64,15 @@ struct PoseInput {
   double position_sigma_floor = 0.02;     // m: the message's covariance is raised to at least this
   double orientation_sigma_floor = 0.005; // rad
   double time_sigma = 0.0;  // s: how well the pose's moment is known once pose_delay is taken off
+  // An error the poses share from frame to frame (a camera calibration's, the mount's: it changes
+  // only as the view does) does not average out over the frames as white noise would. The filter
+  // carries it as a state (state.h: op, oq), a first-order Gauss-Markov offset of these stationary
+  // sigmas and correlation time: successive poses still tell the motion to their white noise,
+  // while the absolute pose stays known only to the offset's sigma. 0: no offset (its states stay
+  // zero).
+  double position_sigma_correlated = 0.0;     // m, per axis
+  double orientation_sigma_correlated = 0.0;  // rad, per axis
+  double correlation_time = 1.0;              // s
   // After a gap in the images (a video freeze, lost frames), a decoder shows its artefacts, stale
   // blocks of the pictures before, until the next IDR frame: a pose from then may describe any
   // moment since the gap began. For gap_distrust_s after a gap longer than gap_s, a pose's moment is

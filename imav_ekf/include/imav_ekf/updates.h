@@ -4,7 +4,8 @@
 // and the measurement covariance, on the axes its mask selects. The update computes
 // S = H P H^T + R and NIS = r^T S^-1 r; NIS above the gate rejects the measurement (state
 // untouched), else dx = K r with K = P H^T S^-1, P = P - K S K^T, and dx is injected.
-//   pose:     r = [p_m - p ; Log(q_m q^-1)] (world axes), H = [I 0 0 0 0 ; 0 0 Jr^-1(r) R 0 0];
+//   pose:     r = [p_m - p - op ; Log(q_m q^-1) - oq] (world axes),
+//             H = [I 0 0 0 0 0 I 0 ; 0 0 Jr^-1 R 0 0 0 0 I];
 //             with cfg.time_sigma, R gains [v; R w][v; R w]^T time_sigma^2 (an uncertain moment)
 //   altitude: h = p_z / R_zz (range along body -z to the floor at z = 0: tilt-corrected)
 //   velocity: h = R^T v (body frame), H_v = R^T, H_theta = [R^T v]x
