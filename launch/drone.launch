@@ -1,8 +1,11 @@
 <?xml version="1.0"?>
 <!-- The flight stack on a real AR.Drone 2.0 through the ardrone_autonomy driver, on the wall clock:
        roslaunch imav_launch drone.launch [entry:=door] [result:=FILE.json]
-     Start the driver first (rosrun ardrone_autonomy ardrone_driver), on the machine's network
-     behind scripts/ros_firewall.sh. Consumes exactly the driver's topics: ardrone/image_raw and
+     Start the driver first, on the machine's network behind scripts/ros_firewall.sh, with its
+     navdata at the drone's full rate:
+       rosrun ardrone_autonomy ardrone_driver _navdata_demo:=False _realtime_navdata:=True
+     (at its default 50 Hz loop rate the IMU's samples alias the rotor vibration to a few hertz,
+     which the EKF takes for motion: mission.launch's realtime_navdata:=false shows what it does). Consumes exactly the driver's topics: ardrone/image_raw and
      ardrone/camera_info (stamped on arrival), ardrone/imu, ardrone/navdata (ardrone_autonomy/Navdata);
      commands cmd_vel (tilt fractions) and ardrone/takeoff, ardrone/land, ardrone/reset (Empty).
      Only the safety gate (imav_driver/Safety) commands the driver; the mission's commands go

@@ -18,6 +18,7 @@
   <arg name="exit_when_done" default="true" doc="the mission shuts the launch down when it ends (rostests set false)"/>
   <!-- The sensors -->
   <arg name="sensor_profile" default="ideal" doc="ideal (every stream at the instant it describes, at once) or ardrone2 (the real drone through its driver: late, stamped on arrival); the EKF loads the matching interface file, imav_ekf/config/PROFILE.yaml"/>
+  <arg name="realtime_navdata" default="false" doc="as the driver's option of that name: navdata and its IMU at the drone's 200 Hz instead of the driver's 50 Hz loop rate (under ardrone2; ideal is at 200 Hz already). At 50 Hz the IMU's samples alias the rotor vibration to a few hertz, which the EKF takes for motion"/>
   <arg name="lens" default="" doc="the simulated camera's true lens (camera_info stays our calibration): empty = the profile's (ideal nominal, ardrone2 drawn per flight from the seed), nominal, drawn, or driver_published (ardrone_autonomy's published calibration: a stress case)"/>
   <!-- Estimation -->
   <arg name="pnp_methods" default="[iterative, epnp, rpnp, refined]" doc="the PnP methods run side by side on every frame (a YAML list)"/>
@@ -131,6 +132,10 @@
     <param name="command_latency_frames" value="$(arg command_latency_frames)"/>
     <!-- The mission, and the recorder when there is one. -->
     <param name="tick_subscribers" value="$(eval 2 if arg('record') else 1)"/>
+    <group if="$(arg realtime_navdata)">
+      <param name="imu_rate" value="200.0"/>
+      <param name="navdata_rate" value="200.0"/>
+    </group>
     <!-- Faults and single effects, after the profile's parameters so that they win. -->
     <rosparam if="$(eval arg('faults') != '')" command="load"
               file="$(eval arg('faults') if arg('faults').endswith('.yaml') else find('imav_sim') + '/config/faults/' + arg('faults') + '.yaml')"/>
