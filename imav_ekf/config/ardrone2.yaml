@@ -20,11 +20,15 @@ pose_time_sigma: 0.050  # s: the video's delay varies (tum_ardrone: 75 ms usual,
 # same from frame to frame, changing only as the view does, so they do not average out over the
 # frames as the corners' own noise (which the PnP covariance carries) does: they are the poses'
 # correlated error (params.h), about 1 deg of attitude (uniform within 1 deg: 0.6 deg one sigma,
-# 0.01 rad) and, from 3 to 8 m, 3 to 14 cm of position (0.06 m), changing over about a second of
-# flight (at 0.5 m/s, 3-8 m from the house, the view turns by a few degrees a second).
-pose_position_sigma_correlated: 0.06    # m
-pose_orientation_sigma_correlated: 0.01 # rad
-pose_correlation_time: 1.0              # s
+# 0.01 rad). An angle moves the position in proportion to the distance to the landmarks: 0.01 m
+# per metre across the line of sight, and with the focal length's 1 % (0.6 % one sigma) along it,
+# about 0.012 m per metre, 4 cm at 3 m and 10 cm at 8 m (PnP gives each pose's range), never less
+# than 2 cm. The view, and with it the error, changes over about a second of flight (at 0.5 m/s,
+# 3-8 m from the house, it turns by a few degrees a second).
+pose_position_sigma_correlated: 0.02        # m
+pose_position_sigma_correlated_per_m: 0.012 # m per m of range
+pose_orientation_sigma_correlated: 0.01     # rad
+pose_correlation_time: 1.0                  # s
 # The corners' white noise as the PnP covariance carries it, raised for what it leaves out (the
 # codec's blocks, the rolling shutter's skew at speed): floors above the filter's defaults.
 pose_position_sigma_floor: 0.03    # m (default 0.02)

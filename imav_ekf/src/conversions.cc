@@ -12,9 +12,10 @@ ImuSample FromImuMsg(const sensor_msgs::Imu& m) {
   return s;
 }
 
-PoseMeasurement FromPoseWithCovariance(const geometry_msgs::PoseWithCovariance& m, double t) {
+PoseMeasurement FromPoseWithCovariance(const geometry_msgs::PoseWithCovariance& m, double t, double range) {
   PoseMeasurement p;
   p.t = t;
+  p.range = range;
   p.p = Eigen::Vector3d(m.pose.position.x, m.pose.position.y, m.pose.position.z);
   // Not normalised here: CheckPose refuses a quaternion that is not (nearly) unit.
   p.q = Eigen::Quaterniond(m.pose.orientation.w, m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z);

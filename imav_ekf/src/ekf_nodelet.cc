@@ -153,7 +153,7 @@ class EkfNodelet : public Module {
     } else if (state() == ModuleState::kFailed && !auto_recover_) {
       message = "lost: waiting for ~recover";
     } else {
-      PoseMeasurement pose = FromPoseWithCovariance(chosen->base_in_world, stamp - delays_.pose);
+      PoseMeasurement pose = FromPoseWithCovariance(chosen->base_in_world, stamp - delays_.pose, chosen->range_m);
       // After a gap in the images, the frames until the next keyframe may be stale (params.h).
       if (last_image_stamp_ > 0.0 && stamp - last_image_stamp_ > pose_params_.gap_s) {
         distrust_until_ = stamp + pose_params_.gap_distrust_s;

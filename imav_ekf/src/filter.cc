@@ -279,8 +279,8 @@ Ekf::Node Ekf::Step(const Node& from, const ImuSample& to, const NoiseScale& sca
   ImuNoise noise = params_.imu;
   noise.gyro_noise_density *= std::sqrt(scale.gyro);
   noise.accel_noise_density *= std::sqrt(scale.accel);
-  const PoseOffsetModel offset{params_.pose.position_sigma_correlated, params_.pose.orientation_sigma_correlated,
-                               params_.pose.correlation_time};
+  PoseOffsetModel offset{n.stats.offset_position_sigma, params_.pose.orientation_sigma_correlated,
+                         params_.pose.correlation_time};
   ImuSample at = from.imu;
   auto it = std::upper_bound(measurements_.begin(), measurements_.end(), from.imu.t,
                              [](double stamp, const Stored& s) { return stamp < s.t; });
@@ -304,6 +304,7 @@ Ekf::Node Ekf::Step(const Node& from, const ImuSample& to, const NoiseScale& sca
     }
     if (it->kind == Input::kPose) {
       n.stats.consecutive_pose_rejections = out.accepted ? 0 : n.stats.consecutive_pose_rejections + 1;
+      offset.position_sigma = n.stats.offset_position_sigma = OffsetPositionSigma(it->pose, params_.pose);
     }
   }
   Propagate(n.x, n.P, at, to, noise, params_.velocity.bias_random_walk, params_.gravity, offset);
@@ -345,7 +346,8 @@ bool Ekf::TryInitialise(std::string* message) {
   // The pose is p + op with the offset op unknown (its prior: zero, of its stationary sigma): p
   // carries the pose's noise and the offset's, and is anti-correlated with op. Likewise for the
   // attitude and oq below.
-  const double op2 = params_.pose.position_sigma_correlated * params_.pose.position_sigma_correlated;
+  const double op_sigma = OffsetPositionSigma(m, params_.pose);
+  const double op2 = op_sigma * op_sigma;
   const double oq2 = params_.pose.orientation_sigma_correlated * params_.pose.orientation_sigma_correlated;
   n.P.block<3, 3>(kP, kP) = R.block<3, 3>(0, 0) + op2 * Eigen::Matrix3d::Identity();
   n.P.block<3, 3>(kOp, kOp) = op2 * Eigen::Matrix3d::Identity();
@@ -402,6 +404,7 @@ bool Ekf::TryInitialise(std::string* message) {
   n.P.block<3, 3>(kV, kV).diagonal().setConstant(v_sigma * v_sigma);
   n.stats = carried_stats_;
   n.stats.consecutive_pose_rejections = 0;
+  n.stats.offset_position_sigma = op_sigma;
   ++n.stats.accepted[static_cast<int>(Input::kPose)];
   n.stats.last_stamp[static_cast<int>(Input::kPose)] = m.t;
 

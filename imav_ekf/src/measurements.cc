@@ -30,6 +30,7 @@ std::string CheckPose(PoseMeasurement& m) {
     return Text(s);
   }
   m.q.normalize();
+  if (!(std::isfinite(m.range) && m.range >= 0.0)) return "pose range is not a finite distance >= 0";
   if (!m.cov.allFinite()) return "pose covariance is not finite";
   for (int i = 0; i < 6; ++i) {
     if (m.cov(i, i) <= 0.0) {

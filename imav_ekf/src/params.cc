@@ -68,6 +68,8 @@ std::string Validate(const FilterParams& p) {
   Require(e, Positive(p.pose.gap_s), "pose_gap_s", p.pose.gap_s, "> 0");
   Require(e, NonNegative(p.pose.position_sigma_correlated), "pose_position_sigma_correlated",
           p.pose.position_sigma_correlated, ">= 0");
+  Require(e, NonNegative(p.pose.position_sigma_correlated_per_m), "pose_position_sigma_correlated_per_m",
+          p.pose.position_sigma_correlated_per_m, ">= 0");
   Require(e, NonNegative(p.pose.orientation_sigma_correlated), "pose_orientation_sigma_correlated",
           p.pose.orientation_sigma_correlated, ">= 0");
   Require(e, Positive(p.pose.correlation_time), "pose_correlation_time", p.pose.correlation_time, "> 0");

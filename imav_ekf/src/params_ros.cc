@@ -70,6 +70,7 @@ std::string ReadFilterParams(ParamReader* r, FilterParams* p) {
   r->Get("pose_delay", &p->delays.pose);
   r->Get("pose_time_sigma", &p->pose.time_sigma);
   r->Get("pose_position_sigma_correlated", &p->pose.position_sigma_correlated);
+  r->Get("pose_position_sigma_correlated_per_m", &p->pose.position_sigma_correlated_per_m);
   r->Get("pose_orientation_sigma_correlated", &p->pose.orientation_sigma_correlated);
   r->Get("pose_correlation_time", &p->pose.correlation_time);
   r->Get("pose_gap_s", &p->pose.gap_s);

@@ -78,6 +78,10 @@ UpdateOutcome MaskedUpdate(NominalState& x, ErrorCov& P, const Eigen::Matrix<dou
 
 }  // namespace
 
+double OffsetPositionSigma(const PoseMeasurement& m, const PoseInput& cfg) {
+  return std::max(cfg.position_sigma_correlated, cfg.position_sigma_correlated_per_m * m.range);
+}
+
 Matrix6d PoseNoise(const PoseMeasurement& m, const PoseInput& cfg) {
   Matrix6d R = 0.5 * (m.cov + m.cov.transpose());
   for (int i = 0; i < 6; ++i) {

@@ -271,5 +271,43 @@ TEST(Consistency, CorrelatedPoseErrorIsNotAveragedAway) {
   EXPECT_GT(naive_mean, hi);  // overconfident where it still runs
 }
 
+// The offset's sigma follows the range (a calibration's angle moves the pose in proportion to it):
+// flown on poses seen from 8 m and from 3 m, the horizontal offset's variance stays at most its
+// stationary (0.012 m per metre of range)^2 and well above zero (6 s of a 1 s Gauss-Markov process
+// give a few independent looks at it: a quarter of it is a loose floor), while the sonar, which
+// measures height alone, takes most of the vertical one. The horizontal position sigma, which the
+// offset dominates, scales with the range: between the pure ratio 8/3 and 3/4 of it (the poses'
+// white part does not scale). Height does not scale.
+TEST(Consistency, OffsetSigmaFollowsThePosesRange) {
+  std::map<double, Eigen::Vector3d> sigma;
+  for (const double range : {8.0, 3.0}) {
+    test::SensorConfig cfg;
+    cfg.pose_position_sigma = 0.02;
+    cfg.pose_range = range;
+    FilterParams params = test::MatchingParams(cfg);
+    params.pose.position_sigma_correlated = 0.02;
+    params.pose.position_sigma_correlated_per_m = 0.012;
+    Ekf ekf(params);
+    const test::Run run = test::MakeRun(6.0, cfg, 4000);
+    test::Drive(ekf, run, [](const test::Truth&, const Ekf&) {});
+    ASSERT_EQ(ekf.state(), FilterState::kRunning);
+    const Estimate e = ekf.estimate();
+    const double stationary = 0.012 * range * 0.012 * range;
+    for (int i = 0; i < 3; ++i) sigma[range](i) = std::sqrt(e.P(kP + i, kP + i));
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_LE(e.P(kOp + i, kOp + i), stationary * (1.0 + 1e-9)) << "range " << range << " axis " << i;
+      EXPECT_GE(e.P(kOp + i, kOp + i), 0.25 * stationary) << "range " << range << " axis " << i;
+    }
+    EXPECT_LT(e.P(kOp + 2, kOp + 2), 0.5 * stationary) << "range " << range;
+  }
+  std::printf("position sigma from 8 m: %.4f %.4f %.4f m; from 3 m: %.4f %.4f %.4f m\n", sigma[8.0](0),
+              sigma[8.0](1), sigma[8.0](2), sigma[3.0](0), sigma[3.0](1), sigma[3.0](2));
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LE(sigma[8.0](i) / sigma[3.0](i), 8.0 / 3.0) << "axis " << i;
+    EXPECT_GE(sigma[8.0](i) / sigma[3.0](i), 0.75 * 8.0 / 3.0) << "axis " << i;
+  }
+  EXPECT_NEAR(sigma[8.0](2), sigma[3.0](2), 0.2 * sigma[3.0](2));
+}
+
 }  // namespace
 }  // namespace imav::ekf

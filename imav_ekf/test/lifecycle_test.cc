@@ -418,11 +418,16 @@ TEST_F(BadInput, BadPosesAreRefused) {
   ExpectRefused(ekf_.AddPose(m), "not positive definite");
   m = PoseOf(x, kNan);
   ExpectRefused(ekf_.AddPose(m), "stamp is not finite");
+  m = PoseOf(x, t);
+  m.range = -3.0;
+  ExpectRefused(ekf_.AddPose(m), "pose range");
+  m.range = kNan;
+  ExpectRefused(ekf_.AddPose(m), "pose range");
   // Within 1e-3 of unit norm: normalised and used.
   m = PoseOf(x, t);
   m.q = Eigen::Quaterniond((1.0 + 1e-5) * m.q.coeffs());
   EXPECT_EQ(ekf_.AddPose(m).result, InputResult::kApplied);
-  EXPECT_EQ(ekf_.counters().refused, 8u);
+  EXPECT_EQ(ekf_.counters().refused, 10u);
 }
 
 TEST_F(BadInput, BadAltitudeAndVelocityAreRefused) {

@@ -98,6 +98,7 @@ Run MakeRun(double duration, const SensorConfig& cfg, unsigned seed) {
     e.kind = Event::kPose;
     e.arrival = t + delay(rng);
     e.pose.t = t;
+    e.pose.range = cfg.pose_range;
     e.pose.p = truth.x.p + offset + Gaussian3(rng, cfg.pose_position_sigma);
     e.pose.q = (ExpQ(Gaussian3(rng, cfg.pose_orientation_sigma)) * truth.x.q).normalized();
     e.pose.cov.setZero();

@@ -35,6 +35,7 @@ struct SensorConfig {
   // not in the poses' covariance; the filter is told both (MatchingParams).
   double pose_position_correlated_sigma = 0.0;  // m, per axis
   double pose_correlation_time = 1.0;           // s
+  double pose_range = 0.0;                      // m, each pose's range (PoseMeasurement::range)
   double altitude_rate = 25.0;   // 0 disables
   double altitude_sigma = 0.03;
   double velocity_rate = 15.0;   // 0 disables

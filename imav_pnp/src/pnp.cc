@@ -137,6 +137,8 @@ PnpResult SolvePnp(Method method, const PnpProblem& problem, const PnpOptions& o
   result.covariance = cov.covariance;
   result.sigma_px = cov.sigma_px;
   result.sigma_estimated = cov.sigma_estimated;
+  for (const Eigen::Vector3d& X : problem.object_points) result.range_m += (result.R * X + result.t).norm();
+  result.range_m /= static_cast<double>(problem.object_points.size());
   return finish("ok");
 }
 

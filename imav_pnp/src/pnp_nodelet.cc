@@ -237,6 +237,7 @@ class PnpNodelet : public Module {
       est.time_us = r.time_us;
       if (r.ok) {
         est.world_in_camera = ToPoseMsg(r.R, r.t);
+        est.range_m = r.range_m;
         est.base_in_world = ToPoseWithCovariance(BodyInWorld(r.R, r.t, r.covariance, body_to_camera_));
         Publish(out.pose, msg->header.stamp, est.base_in_world);
         Publish(out.camera_pose, msg->header.stamp,

@@ -1,7 +1,7 @@
 // Noise-free planar problems, 4-8 points, near and far, world offsets up to hundreds of metres:
 // every method but epnp (coplanar-degenerate, see epnp_coplanar_test.cc) recovers the pose to
 // 1e-6 relative error. Relative error: rotation angle (rad) and camera-centre error divided by
-// the camera's distance to the points.
+// the camera's distance to the points. The result's range is the points' mean distance.
 #include <gtest/gtest.h>
 
 #include "imav_common/so3.h"
@@ -35,6 +35,10 @@ TEST(NoiseFree, EveryMethodButEpnpRecoversPlanarPoses) {
           EXPECT_LT(RotationAngle(r.R, c.R), 1e-6) << where;
           EXPECT_LT((C - C_true).norm() / s.distance, 1e-6) << where;
           EXPECT_LT(r.reproj_rms_px, 1e-4) << where;
+          double range = 0.0;  // the mean distance from the true camera to the points
+          for (const Eigen::Vector3d& X : c.problem.object_points) range += (c.R * X + c.t).norm();
+          range /= static_cast<double>(c.problem.object_points.size());
+          EXPECT_NEAR(r.range_m, range, 1e-6 * range) << where;
           ++checked;
         }
       }

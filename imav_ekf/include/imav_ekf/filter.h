@@ -74,6 +74,7 @@ struct UpdateStats {
   std::array<UpdateOutcome, kNumInputs> last{};
   std::array<double, kNumInputs> last_stamp{};
   uint32_t consecutive_pose_rejections = 0;
+  double offset_position_sigma = 0.0;  // the poses' position offset's stationary sigma, as of the latest pose
 };
 
 struct FilterCounters {

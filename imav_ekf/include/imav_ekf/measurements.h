@@ -21,6 +21,7 @@ struct PoseMeasurement {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   Matrix6d cov = Matrix6d::Identity();
   double time_sigma = -1.0;  // s: how well its moment is known; < 0: the input's pose_time_sigma
+  double range = 0.0;        // m from the camera to the landmarks seen (0: unknown), for the offset's sigma
 };
 
 // Ultrasound range along the body's -z axis to the floor (world z = 0), m.

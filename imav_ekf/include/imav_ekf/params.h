@@ -71,6 +71,10 @@ struct PoseInput {
   // while the absolute pose stays known only to the offset's sigma. 0: no offset (its states stay
   // zero).
   double position_sigma_correlated = 0.0;     // m, per axis
+  // A calibration's angular error moves the pose in proportion to the distance to the landmarks:
+  // the position offset's stationary sigma is the larger of the one above and this times the
+  // pose's range (PoseMeasurement::range), as of the latest pose.
+  double position_sigma_correlated_per_m = 0.0;  // m per m of range
   double orientation_sigma_correlated = 0.0;  // rad, per axis
   double correlation_time = 1.0;              // s
   // After a gap in the images (a video freeze, lost frames), a decoder shows its artefacts, stale

@@ -45,6 +45,10 @@ UpdateOutcome UpdatePose(NominalState& x, ErrorCov& P, const PoseMeasurement& m,
 UpdateOutcome UpdateAltitude(NominalState& x, ErrorCov& P, const AltitudeMeasurement& m, const AltitudeInput& cfg);
 UpdateOutcome UpdateVelocity(NominalState& x, ErrorCov& P, const VelocityMeasurement& m, const VelocityInput& cfg);
 
+// The poses' position offset's stationary sigma for this pose (PoseInput: the larger of the fixed
+// sigma and the per-metre one times the pose's range).
+double OffsetPositionSigma(const PoseMeasurement& m, const PoseInput& cfg);
+
 // The pose's measurement covariance after the floors (ROS order, world axes).
 Matrix6d PoseNoise(const PoseMeasurement& m, const PoseInput& cfg);
 

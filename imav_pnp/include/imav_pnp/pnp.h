@@ -78,6 +78,7 @@ struct PnpResult {
   double reproj_rms_px = 0.0;
   Matrix6d covariance = Matrix6d::Zero();  // valid when ok
   double sigma_px = 0.0;                   // the sigma behind the covariance (RMS of the inputs' or estimated)
+  double range_m = 0.0;                    // mean distance from the camera to the object points (valid when ok)
   bool sigma_estimated = false;
   std::vector<PosePair> candidates;        // every solution the method found, best first
   double time_us = 0.0;                    // wall time of the whole call

@@ -16,8 +16,9 @@
 namespace imav::ekf {
 
 ImuSample FromImuMsg(const sensor_msgs::Imu& m);
-// The pose of a PnpEstimate's base_in_world (covariance row-major, ROS order) at stamp t.
-PoseMeasurement FromPoseWithCovariance(const geometry_msgs::PoseWithCovariance& m, double t);
+// The pose of a PnpEstimate's base_in_world (covariance row-major, ROS order) at stamp t; range: the
+// estimate's range_m (0: unknown).
+PoseMeasurement FromPoseWithCovariance(const geometry_msgs::PoseWithCovariance& m, double t, double range = 0.0);
 // Navdata's body velocity, mm/s -> m/s.
 VelocityMeasurement FromNavdata(const imav_msgs::Navdata& m);
 
