@@ -10,8 +10,10 @@ safety:
   mission_timeout_s: 120.0     # sim seconds; then land wherever the drone is
   landmark_lost_s: 1.0         # no door or window detected for this long = lost
   search_timeout_s: 15.0       # hold and search this long, then land outside
-  camera_timeout_s: 1.0        # 30 frames at 30 Hz without an image: the stream stopped (the
-                               # AR.Drone's video freezes for 0.1-0.5 s now and then: ride those out)
+  camera_timeout_s: 1.5        # 45 frames at 30 Hz without an image: the stream stopped. The
+                               # AR.Drone's video freezes for 0.1-0.5 s now and then, and after a
+                               # lost packet its decoder may give no picture until the next IDR
+                               # frame, up to 1 s later: ride those out
   hover_before_land_s: 2.0     # emergency: hover this long, then land
   recover_s: 1.0               # before the entry, an EKF running again this long (re-initialised
   max_recoveries: 2            # from a fresh PnP pose) lets the mission resume, this many times

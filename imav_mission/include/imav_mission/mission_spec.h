@@ -42,7 +42,7 @@ struct Safety {
   double mission_timeout_s = 120.0;   // sim seconds from the first tick; then land
   double landmark_lost_s = 1.0;       // no landmark for this long: lost
   double search_timeout_s = 15.0;     // hold and search at most this long, then land
-  double camera_timeout_s = 1.0;      // no image for this long: the stream stopped
+  double camera_timeout_s = 1.5;      // no image for this long: the stream stopped
   double hover_before_land_s = 2.0;   // emergency: hover this long, then land
   double recover_s = 1.0;             // the EKF running again this long (before the entry): resume
   int max_recoveries = 2;             // ... at most this many times in a mission
