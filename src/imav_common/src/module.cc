@@ -244,11 +244,14 @@ bool Module::Admit(const ros::Time& stamp, bool count) {
   }
   const ModuleState s = state();
   if (s == ModuleState::kStopped || s == ModuleState::kNotStarted) return false;
+  // The alive signal goes out before this input is counted: sent after it, it would show the
+  // input without the output its caller is about to produce, and after a gap in the inputs (a
+  // video freeze) longer than the monitor's output timeout, that reads as outputs that stopped.
+  Heartbeat(stamp);
   if (count) {
     ++inputs_;
     RaiseTo(&last_input_ns_, Nanoseconds(stamp));
   }
-  Heartbeat(stamp);
   return true;
 }
 
