@@ -12,12 +12,13 @@ Private parameters:
   wait_for_mission (true): then the mission's result JSON (result_file, timeout_s) is judged as in
           mission_result_check.py (expect_success, expect_reason, expect_crossed, max_collisions,
           expect_decisions: pieces of text, each of which some decision must hold).
-  restart only, hover_s (the mission's hover_before_land_s, 2.0): the test's service calls run on the
-          wall clock while the simulator runs several times faster, so when the module is healthy
-          again is measured, not chosen. Healthy again (the monitor's first OK) more than
-          policy_margin_s (0.2) before the hover ends: the mission must resume, and the expect_*
-          parameters hold; more than that after: it must have landed (module_unhealthy, no
-          collision); in between, either.
+  restart only, hover_s (the mission's hover_before_land_s, 2.0) and recover_s (its recover_s,
+          1.0): the test's service calls run on the wall clock while the simulator runs several
+          times faster, so when the module is healthy again is measured, not chosen. The mission
+          resumes once every module has been healthy for recover_s: that moment (the monitor's
+          first OK plus recover_s) more than policy_margin_s (0.2) before the hover ends: the
+          mission must resume, and the expect_* parameters hold; more than that after: it must
+          have landed (module_unhealthy, no collision); in between, either.
 """
 import json
 import os
@@ -81,7 +82,7 @@ class ModuleCheck(unittest.TestCase):
         timeout_s = rospy.get_param("~timeout_s", 200.0)
         within = rospy.get_param("~flag_within_s", 0.5)
         self.wait(lambda: rospy.get_time() > 0.0, 60.0, "the simulator's clock")
-        healthy_at = hover_end = margin = None
+        healthy_at = hover_end = margin = resume_at = None
         if action in ("stop", "restart"):
             stop_at = rospy.get_param("~stop_at_s", 6.0)
             self.wait(lambda: rospy.get_time() >= stop_at, 120.0, "sim time %.1f s" % stop_at)
@@ -111,7 +112,9 @@ class ModuleCheck(unittest.TestCase):
             healthy_at = next(t for t, m in self.health if t > stamp and m.get(module, (None,))[0] == ModuleHealth.OK)
             hover_end = stamp + rospy.get_param("~hover_s", 2.0)
             margin = rospy.get_param("~policy_margin_s", 0.2)
-            rospy.loginfo("%s healthy again at t = %.3f s; the hover ends at t = %.3f s", module, healthy_at, hover_end)
+            resume_at = healthy_at + rospy.get_param("~recover_s", 1.0)
+            rospy.loginfo("%s healthy again at t = %.3f s, so the mission may resume at t = %.3f s; the hover ends "
+                          "at t = %.3f s", module, healthy_at, resume_at, hover_end)
         if not rospy.get_param("~wait_for_mission", True):
             return
         self.wait(lambda: self.done, timeout_s, "the end of the mission")
@@ -124,13 +127,14 @@ class ModuleCheck(unittest.TestCase):
         expect = {k: rospy.get_param("~expect_" + k) for k in ("success", "reason", "crossed")
                   if rospy.has_param("~expect_" + k)}
         expect_decisions = rospy.get_param("~expect_decisions", [])
-        if action == "restart" and healthy_at > hover_end - margin:
-            if healthy_at < hover_end + margin and result["success"]:
+        if action == "restart" and resume_at > hover_end - margin:
+            if resume_at < hover_end + margin and result["success"]:
                 pass  # at the edge: resuming is right too
             else:  # too late to resume: the policy lands
                 expect = {"success": False, "reason": "module_unhealthy", "crossed": False}
                 expect_decisions = ["the process monitor reports " + module, "landing"]
-            context += "\n(%s healthy again at t = %.3f s, the hover ended at t = %.3f s)" % (module, healthy_at, hover_end)
+            context += "\n(%s healthy again at t = %.3f s, resumable at t = %.3f s, the hover ended at t = %.3f s)" % (
+                module, healthy_at, resume_at, hover_end)
         for key, value in expect.items():
             self.assertEqual(result[key], value, key + context)
         self.assertLessEqual(result["collisions"], rospy.get_param("~max_collisions", 0), "collisions" + context)
