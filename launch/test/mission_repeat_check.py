@@ -219,7 +219,10 @@ class MissionRepeat(unittest.TestCase):
                 self.assertNotIn(warning, run.log_text(), "%s run broke lockstep (see %s)" % (run.name, run.log))
             with open(run.result) as f:
                 results.append(json.load(f))
-            digests.append(DIGEST.findall(run.log_text())[-1:] if run.name == "warm" else DIGEST.findall(run.log_text()))
+            # The warm run is stopped as soon as its second flight's result is written, and the log
+            # line with that flight's digest may not have reached the log yet: its result's own.
+            digests.append([(results[-1]["command_digest"], str(results[-1]["answers"]))] if run.name == "warm"
+                           else DIGEST.findall(run.log_text()))
         first, second = ({k: v for k, v in r.items() if k not in WALL_CLOCK_KEYS} for r in results)
         rospy.loginfo("flights of seed %d: %s", seed, json.dumps({k: v for k, v in first.items() if k != "decisions"}))
         if first != second:
